@@ -150,7 +150,7 @@ def _block(a, lo, hi):
 
 
 def _dimensional_derivatives_kernel(p, X_u, X_alpha, X_alphadot, X_q, X_de, Z_u, Z_alpha, Z_alphadot, Z_q, Z_de, M_u, M_alpha, M_alphadot, M_q, M_de, Y_beta, Y_betadot, Y_p, Y_r, Y_da, Y_dr, L_beta, L_betadot, L_p, L_r, L_da, L_dr, N_beta, N_betadot, N_p, N_r, N_da, N_dr, X_Tu, X_dT, Z_Tu, Z_dT, M_Tu, M_Talpha, M_dT, L_Tbeta, N_Tbeta):
-    # 101 operations (sympy.count_ops after CSE), 25 temporaries
+    # 100 operations (sympy.count_ops after CSE), 26 temporaries
     # Arguments: slots of one point (shape (len,)) or of a block (shape (len, n)).
     # Outputs: flat views, (size,) or (n, size), written through their transpose.
     p_0, p_1, p_2, p_3, p_4, p_5, p_6, p_7, p_8, p_9, p_10, p_11, p_12, p_13, p_14, p_15, p_16, p_17, p_18, p_19, p_20, p_21, p_22, p_23, p_24, p_25, p_26, p_27, p_28, p_29, p_30, p_31, p_32, p_33, p_34, p_35, p_36, p_37, p_38, p_39, p_40, p_41, p_42, p_43, p_44, p_45, p_46, p_47, p_48, p_49, p_50, p_51, p_52, p_53, p_54 = p
@@ -195,81 +195,85 @@ def _dimensional_derivatives_kernel(p, X_u, X_alpha, X_alphadot, X_q, X_de, Z_u,
     M_Talpha = M_Talpha.T
     L_Tbeta = L_Tbeta.T
     N_Tbeta = N_Tbeta.T
-    t0 = p_49*p_52
-    t1 = p_53*t0
-    t2 = (1.0/p_45)
-    t3 = (0.5)*t2
-    t4 = t1*t3
-    t5 = (p_53*p_53)*t0
-    del t0
+    t0 = (1.0/p_45)
+    t1 = p_49*p_52
+    t2 = (0.5)*t1
+    t3 = t0*t2
+    t4 = p_53*t3
+    t5 = (p_53*p_53)
     t6 = t3*t5
     del t3
-    t7 = t1*p_51
-    t8 = ((1.0/4.0))*t2
-    t9 = t7*t8
-    t10 = 2*t7
+    t7 = p_53*p_51
+    t8 = ((1.0/4.0))*t1
+    del t1
+    t9 = t0*t8
+    t10 = t7*t9
     t11 = (1.0/p_47)
-    t12 = (0.5)*t11
-    t13 = t12*t5*p_51
-    t14 = ((1.0/4.0))*t1
-    t15 = t11*t14*(p_51*p_51)
+    t12 = t2*t11
+    t13 = t12*t7
+    del t7
+    t14 = t12*t5*p_51
+    del t12
+    t15 = p_53*t8
+    del t8
+    t16 = t11*t15*(p_51*p_51)
     del t11
-    t16 = t1*t8*p_50
-    del t1, t8
-    t17 = (1.0/p_46)
-    t18 = (0.5)*t5*p_50
-    del t5
-    t19 = t17*t18
-    t20 = t14*(p_50*p_50)
-    del t14
-    t21 = t17*t20
-    del t17
-    t22 = (1.0/p_48)
-    t23 = t18*t22
+    t17 = p_53*t9*p_50
+    del t9
+    t18 = (1.0/p_46)
+    t19 = t2*t5*p_50
+    del t2, t5
+    t20 = t18*t19
+    t21 = t15*(p_50*p_50)
+    del t15
+    t22 = t18*t21
     del t18
-    t24 = t20*t22
-    del t20, t22
+    t23 = (1.0/p_48)
+    t24 = t19*t23
+    del t19
+    t25 = t21*t23
+    del t21, t23
     X_u[0] = -t4*(2*p_1 + p_8)
-    X_alpha[0] = t6*(-p_9 + p_0)
-    X_alphadot[0] = -p_10*t9
-    X_q[0] = -p_11*t9
+    X_alpha[0] = -t6*(p_9 - p_0)
+    X_alphadot[0] = -p_10*t10
+    X_q[0] = -p_11*t10
     X_de[0] = -p_12*t6
     Z_u[0] = -t4*(2*p_0 + p_3)
     Z_alpha[0] = -t6*(p_1 + p_4)
-    Z_alphadot[0] = -p_5*t9
-    Z_q[0] = -p_6*t9
+    Z_alphadot[0] = -p_5*t10
+    Z_q[0] = -p_6*t10
     Z_de[0] = -p_7*t6
-    M_u[0] = t12*(p_2*t10 + p_13*t7)
-    M_alpha[0] = p_14*t13
-    M_alphadot[0] = p_15*t15
-    M_q[0] = p_16*t15
-    M_de[0] = p_17*t13
+    M_u[0] = t13*(2*p_2 + p_13)
+    M_alpha[0] = p_14*t14
+    M_alphadot[0] = p_15*t16
+    M_q[0] = p_16*t16
+    M_de[0] = p_17*t14
     Y_beta[0] = p_18*t6
-    Y_betadot[0] = p_19*t16
-    Y_p[0] = p_20*t16
-    Y_r[0] = p_21*t16
+    Y_betadot[0] = p_19*t17
+    Y_p[0] = p_20*t17
+    Y_r[0] = p_21*t17
     Y_da[0] = p_22*t6
     Y_dr[0] = p_23*t6
-    L_beta[0] = p_24*t19
-    L_betadot[0] = p_25*t21
-    L_p[0] = p_26*t21
-    L_r[0] = p_27*t21
-    L_da[0] = p_28*t19
-    L_dr[0] = p_29*t19
-    N_beta[0] = p_30*t23
-    N_betadot[0] = p_31*t24
-    N_p[0] = p_32*t24
-    N_r[0] = p_33*t24
-    N_da[0] = p_34*t23
-    N_dr[0] = p_35*t23
+    L_beta[0] = p_24*t20
+    L_betadot[0] = p_25*t22
+    L_p[0] = p_26*t22
+    L_r[0] = p_27*t22
+    L_da[0] = p_28*t20
+    L_dr[0] = p_29*t20
+    N_beta[0] = p_30*t24
+    N_betadot[0] = p_31*t25
+    N_p[0] = p_32*t25
+    N_r[0] = p_33*t25
+    N_da[0] = p_34*t24
+    N_dr[0] = p_35*t24
     X_Tu[0] = t4*(2*p_36 + p_37)
-    X_dT[0] = t2*np.cos(p_54)
+    X_dT[0] = t0*np.cos(p_54)
     Z_Tu[0] = t4*(2*p_38 + p_39)
-    Z_dT[0] = -t2*np.sin(p_54)
-    M_Tu[0] = t12*(p_40*t10 + p_41*t7)
-    M_Talpha[0] = p_42*t13
-    L_Tbeta[0] = p_43*t19
-    N_Tbeta[0] = p_44*t23
+    Z_dT[0] = -t0*np.sin(p_54)
+    M_Tu[0] = t13*(2*p_40 + p_41)
+    M_Talpha[0] = p_42*t14
+    L_Tbeta[0] = p_43*t20
+    N_Tbeta[0] = p_44*t24
 
 
 def dimensional_derivatives(p):
@@ -380,7 +384,7 @@ def dimensional_derivatives(p):
 
     Notes
     -----
-    101 operations (sympy.count_ops after CSE), 25 temporaries.
+    100 operations (sympy.count_ops after CSE), 26 temporaries.
     """
     p = _argument(p, "p", 55)
     batch = _batch({ "p": p })

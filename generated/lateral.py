@@ -134,7 +134,7 @@ def _block(a, lo, hi):
 
 
 def _state_matrices_kernel(p, A, B):
-    # 320 operations (sympy.count_ops after CSE), 29 temporaries
+    # 170 operations (sympy.count_ops after CSE), 48 temporaries
     # Arguments: slots of one point (shape (len,)) or of a block (shape (len, n)).
     # Outputs: flat views, (size,) or (n, size), written through their transpose.
     p_0, p_1, p_2, p_3, p_4, p_5, p_6, p_7, p_8, p_9, p_10, p_11, p_12, p_13, p_14, p_15, p_16, p_17, p_18, p_19, p_20, p_21, p_22, p_23, p_24, p_25, p_26, p_27, p_28, p_29, p_30 = p
@@ -145,56 +145,82 @@ def _state_matrices_kernel(p, A, B):
     t2 = p_25*p_27
     t3 = t2*p_26
     t4 = p_1*t3
-    t5 = (1.0/(t1 + t4))
-    t6 = p_28*t2
-    t7 = 2*t5*t6
-    t8 = p_2*t3
-    t9 = p_3*t3
+    t5 = t1 + t4
+    t6 = (1.0/t5)
+    t7 = p_28*t2
+    t8 = 2*t6*t7
+    t9 = -p_3*t3 - t1
+    del t1
     t10 = np.cos(p_29 + p_30)
     t11 = t10*p_21
-    t12 = p_23*t0
-    t13 = p_24*t0
-    t14 = p_7*p_23
-    t15 = p_0*t3
-    t16 = p_13*p_24
-    t17 = (p_24*p_24)
-    t18 = (1.0/(p_22*p_23*t4 - p_22*t12 + t0*t17 - t17*t4))
-    del t4, t17
-    t19 = (0.5)*(p_28*p_28)*t18*t3
-    t20 = t18*(p_26*p_26)
-    del t18
-    t21 = ((1.0/4.0))*t20*t6
-    del t6
-    t22 = t11*t2*t20*p_20
-    del t2, t20
-    t23 = p_22*t0
-    t24 = p_7*p_24
-    t25 = p_13*p_22
-    t26 = (1.0/t10)
+    t12 = p_19 + p_12
+    t13 = -4*t12
+    t14 = p_18 + p_6
+    t15 = -4*t14
+    t16 = p_7*p_23 + p_13*p_24
+    t17 = -t16
+    t18 = p_22*p_23
+    t19 = (p_24*p_24)
+    t20 = 1/((t18 - t19)*(t4 - t0))
+    del t4, t18, t19
+    t21 = (0.5)*(p_28*p_28)*t20*t3
+    t22 = p_8*p_23
+    t23 = p_14*p_24
+    t24 = t20*(p_26*p_26)
+    del t20
+    t25 = ((1.0/4.0))*t24*t7
+    del t7
+    t26 = p_13*t9 + p_15*t5
+    t27 = p_7*t9 + p_9*t5
+    del t5
+    t28 = t11*t2*t24*p_20
+    del t2, t24
+    t29 = p_7*p_24 + p_13*p_22
+    t30 = -t29
+    t31 = p_8*p_24
+    t32 = p_14*p_22
+    t33 = (1.0/t10)
     del t10
-    t27 = p_4*t3
-    t28 = p_5*t3
-    del t3
-    A[0] = -p_0*t7
-    A[1] = -t5*t8
-    A[2] = t5*(-t1 - t9)
-    A[3] = -t0*t11*t5/p_28
-    A[4] = t19*(p_18*p_1*p_23*p_25*p_26*p_27 - p_18*t12 + p_6*p_1*p_23*p_25*p_26*p_27 - p_6*t12 + p_19*p_1*p_24*p_25*p_26*p_27 - p_19*t13 + p_12*p_1*p_24*p_25*p_26*p_27 - p_12*t13 - t14*t15 - t15*t16)
-    A[5] = t21*(p_8*p_1*p_23*p_25*p_26*p_27 - p_8*t12 + p_14*p_1*p_24*p_25*p_26*p_27 - p_14*t13 - t14*t8 - t16*t8)
-    A[6] = t21*(4*p_7*p_23*p_20 + p_9*p_1*p_23*p_25*p_26*p_27 - p_9*t12 + 4*p_13*p_24*p_20 + p_15*p_1*p_24*p_25*p_26*p_27 - p_15*t13 - t14*t9 - t16*t9)
-    A[7] = -t22*(t14 + t16)
-    A[8] = t19*(p_18*p_1*p_24*p_25*p_26*p_27 - p_18*t13 + p_6*p_1*p_24*p_25*p_26*p_27 - p_6*t13 + p_19*p_1*p_22*p_25*p_26*p_27 - p_19*t23 + p_12*p_1*p_22*p_25*p_26*p_27 - p_12*t23 - t15*t24 - t15*t25)
-    A[9] = t21*(p_8*p_1*p_24*p_25*p_26*p_27 - p_8*t13 + p_14*p_1*p_22*p_25*p_26*p_27 - p_14*t23 - t24*t8 - t25*t8)
-    A[10] = t21*(4*p_7*p_24*p_20 + p_9*p_1*p_24*p_25*p_26*p_27 - p_9*t13 + 4*p_13*p_22*p_20 + p_15*p_1*p_22*p_25*p_26*p_27 - p_15*t23 - t24*t9 - t25*t9)
-    A[11] = -t22*(t24 + t25)
-    A[13] = t26*np.cos(p_30)
-    A[14] = t26*np.sin(p_30)
-    B[0] = -p_4*t7
-    B[1] = -p_5*t7
-    B[2] = t19*(p_10*p_1*p_23*p_25*p_26*p_27 - p_10*t12 + p_16*p_1*p_24*p_25*p_26*p_27 - p_16*t13 - t14*t27 - t16*t27)
-    B[3] = t19*(p_11*p_1*p_23*p_25*p_26*p_27 - p_11*t12 + p_17*p_1*p_24*p_25*p_26*p_27 - p_17*t13 - t14*t28 - t16*t28)
-    B[4] = t19*(p_10*p_1*p_24*p_25*p_26*p_27 - p_10*t13 + p_16*p_1*p_22*p_25*p_26*p_27 - p_16*t23 - t24*t27 - t25*t27)
-    B[5] = t19*(p_11*p_1*p_24*p_25*p_26*p_27 - p_11*t13 + p_17*p_1*p_22*p_25*p_26*p_27 - p_17*t23 - t24*t28 - t25*t28)
+    t34 = p_10*p_23
+    t35 = p_16*p_24
+    t36 = p_11*p_23
+    t37 = p_17*p_24
+    t38 = p_10*p_24
+    t39 = p_16*p_22
+    t40 = p_11*p_24
+    t41 = p_17*p_22
+    t42 = t22 + t23
+    del t22, t23
+    t43 = t31 + t32
+    del t31, t32
+    t44 = t34 + t35
+    del t34, t35
+    t45 = t36 + t37
+    del t36, t37
+    t46 = t38 + t39
+    del t38, t39
+    t47 = t40 + t41
+    del t40, t41
+    A[0] = -p_0*t8
+    A[1] = -p_2*t3*t6
+    A[2] = t6*t9
+    A[3] = -t11*t0*t6/p_28
+    A[4] = t21*(t3*(p_0*t17 + p_1*(p_24*t12 + p_23*t14)) + p_20*(p_24*t13 + p_23*t15))
+    A[5] = t25*(t3*(p_1*t42 + p_2*t17) - t0*t42)
+    A[6] = t25*(p_24*t26 + p_23*t27)
+    A[7] = -t16*t28
+    A[8] = t21*(t3*(p_0*t30 + p_1*(p_22*t12 + p_24*t14)) + p_20*(p_22*t13 + p_24*t15))
+    A[9] = t25*(t3*(p_1*t43 + p_2*t30) - t0*t43)
+    A[10] = t25*(p_22*t26 + p_24*t27)
+    A[11] = -t28*t29
+    A[13] = t33*np.cos(p_30)
+    A[14] = t33*np.sin(p_30)
+    B[0] = -p_4*t8
+    B[1] = -p_5*t8
+    B[2] = t21*(t3*(p_1*t44 + p_4*t17) - t0*t44)
+    B[3] = t21*(t3*(p_1*t45 + p_5*t17) - t0*t45)
+    B[4] = t21*(t3*(p_1*t46 + p_4*t30) - t0*t46)
+    B[5] = t21*(t3*(p_1*t47 + p_5*t30) - t0*t47)
 
 
 def state_matrices(p):
@@ -222,7 +248,7 @@ def state_matrices(p):
 
     Notes
     -----
-    320 operations (sympy.count_ops after CSE), 29 temporaries.
+    170 operations (sympy.count_ops after CSE), 48 temporaries.
     """
     p = _argument(p, "p", 31)
     batch = _batch({ "p": p })
@@ -243,7 +269,7 @@ def state_matrices(p):
 
 
 def _transfer_function_coefficients_kernel(p, num_beta_delta_a, den_beta_delta_a, num_p_delta_a, den_p_delta_a, num_r_delta_a, den_r_delta_a, num_phi_delta_a, den_phi_delta_a, num_beta_delta_r, den_beta_delta_r, num_p_delta_r, den_p_delta_r, num_r_delta_r, den_r_delta_r, num_phi_delta_r, den_phi_delta_r):
-    # 1270 operations (sympy.count_ops after CSE), 237 temporaries
+    # 677 operations (sympy.count_ops after CSE), 223 temporaries
     # Arguments: slots of one point (shape (len,)) or of a block (shape (len, n)).
     # Outputs: flat views, (size,) or (n, size), written through their transpose.
     p_0, p_1, p_2, p_3, p_4, p_5, p_6, p_7, p_8, p_9, p_10, p_11, p_12, p_13, p_14, p_15, p_16, p_17, p_18, p_19, p_20, p_21, p_22, p_23, p_24, p_25, p_26, p_27, p_28, p_29, p_30 = p
@@ -263,375 +289,372 @@ def _transfer_function_coefficients_kernel(p, num_beta_delta_a, den_beta_delta_a
     den_r_delta_r = den_r_delta_r.T
     num_phi_delta_r = num_phi_delta_r.T
     den_phi_delta_r = den_phi_delta_r.T
-    t0 = 4*p_20
-    t1 = -t0
-    t2 = p_25*p_27
-    t3 = t2*p_26
-    t4 = p_1*t3
-    t5 = (1.0/(t1 + t4))
-    t6 = p_4*t5
-    t7 = p_28*t2
-    del t2
+    t0 = p_25*p_27
+    t1 = p_28*t0
+    t2 = 4*p_20
+    t3 = -t2
+    t4 = t0*p_26
+    t5 = p_1*t4
+    t6 = t3 + t5
+    t7 = (1.0/t6)
     t8 = 2*t7
-    t9 = (p_25*p_25)
-    t10 = (p_27*p_27)
-    t11 = t10*t9
-    t12 = t11*t6
-    t13 = p_23*t0
-    t14 = p_24*t0
-    t15 = p_7*p_23
-    t16 = p_2*t3
-    t17 = p_13*p_24
-    t18 = p_8*p_1*p_23*p_25*p_26*p_27 - p_8*t13 + p_14*p_1*p_24*p_25*p_26*p_27 - p_14*t14 - t15*t16 - t16*t17
-    t19 = (p_26*p_26)
-    t20 = (p_24*p_24)
-    t21 = p_22*p_23*t4 - p_22*t13 + t0*t20 - t20*t4
-    del t4, t20
-    t22 = (1.0/t21)
-    t23 = t19*t22
-    t24 = (p_28*p_28)
-    t25 = (0.5)*t24
-    t26 = t23*t25
-    t27 = t18*t26
-    t28 = p_4*t3
-    t29 = p_10*p_1*p_23*p_25*p_26*p_27 - p_10*t13 + p_16*p_1*p_24*p_25*p_26*p_27 - p_16*t14 - t15*t28 - t17*t28
-    t30 = t11*t5
-    t31 = t29*t30
-    t32 = p_2*t26
-    t33 = p_22*t0
-    del t0
-    t34 = p_7*p_24
-    t35 = p_13*p_22
-    t36 = p_10*p_1*p_24*p_25*p_26*p_27 - p_10*t14 + p_16*p_1*p_22*p_25*p_26*p_27 - p_16*t33 - t28*t34 - t28*t35
+    t9 = t1*t8
+    t10 = p_10*p_24
+    t11 = p_16*p_22
+    t12 = p_7*p_24 + p_13*p_22
+    t13 = -t12
+    t14 = t11 + t10
+    del t10, t11
+    t15 = -t2*t14 + t4*(p_1*t14 + p_4*t13)
+    del t14
+    t16 = -p_3*t4 - t3
+    t17 = p_22*p_23
+    t18 = (p_24*p_24)
+    t19 = (t17 - t18)*(t3 + t5)
+    del t3, t5, t17, t18
+    t20 = (1.0/t19)
+    t21 = t20*t7
+    t22 = (0.5)*t21
+    t23 = t16*t22
+    t24 = p_10*p_23
+    t25 = p_16*p_24
+    t26 = p_7*p_23 + p_13*p_24
+    t27 = -t26
+    t28 = t24 + t25
+    del t24, t25
+    t29 = -t2*t28 + t4*(p_1*t28 + p_4*t27)
     del t28
-    t37 = t22*t36
-    t38 = t25*t3
-    t39 = t37*t38
-    t40 = p_3*t3
-    t41 = -t1 - t40
-    del t1
-    t42 = t41*t5
-    t43 = 4*p_7*p_24*p_20 + p_9*p_1*p_24*p_25*p_26*p_27 - p_9*t14 + 4*p_13*p_22*p_20 + p_15*p_1*p_22*p_25*p_26*p_27 - p_15*t33 - t34*t40 - t35*t40
-    t44 = t11*t43
-    t45 = t26*t44
-    del t26
-    t46 = t34 + t35
-    t47 = np.sin(p_30)
-    t48 = p_21*p_20
-    t49 = t47*t48
-    t50 = t46*t49
-    t51 = 2*p_28*t23
-    t52 = t12*t51
-    t53 = t15 + t17
-    t54 = np.cos(p_30)
-    t55 = t48*t54
-    del t48
-    t56 = t53*t55
-    t57 = p_28*t49
-    t58 = 2*t5
-    t59 = t3*t58
-    t60 = t57*t59
-    t61 = t22*t29
-    t62 = t3*t61
-    t63 = p_28*t55
-    t64 = (p_28*p_28*p_28)
-    t65 = ((1.0/8.0))*t64
-    t66 = (1.0/(t21*t21))
-    del t21
-    t67 = (p_26*p_26*p_26)
-    t68 = t66*t67
-    t69 = t65*t68
-    t70 = t11*t36
-    t71 = t69*t70
-    t72 = t18*t71
-    t73 = p_8*p_1*p_24*p_25*p_26*p_27 - p_8*t14 + p_14*p_1*p_22*p_25*p_26*p_27 - p_14*t33 - t16*t34 - t16*t35
-    del t16
-    t74 = (p_25*p_25*p_25)
-    t75 = (p_26*p_26*p_26*p_26)
-    t76 = (p_27*p_27*p_27)
-    t77 = 4*p_7*p_23*p_20 + p_9*p_1*p_23*p_25*p_26*p_27 - p_9*t13 + 4*p_13*p_24*p_20 + p_15*p_1*p_24*p_25*p_26*p_27 - p_15*t14 - t15*t40 - t17*t40
-    del t40
-    t78 = t74*t76
-    t79 = t65*t78
-    t80 = t66*t75
-    t81 = t18*t80
-    t82 = t43*t81
-    t83 = t77*t80
-    t84 = t79*t83
-    t85 = p_2*t5
-    t86 = t36*t85
-    t87 = t25*t78
-    t88 = t6*t87
-    t89 = t50*t81
+    t30 = p_2*t22
+    t31 = p_8*p_23
+    t32 = p_14*p_24
+    t33 = t31 + t32
+    del t31, t32
+    t34 = -t2*t33 + t4*(p_1*t33 + p_2*t27)
+    del t33
+    t35 = p_13*t16 + p_15*t6
+    t36 = p_7*t16 + p_9*t6
+    del t6
+    t37 = p_22*t35 + p_24*t36
+    t38 = t34 + t37
+    t39 = t38*t22
+    t40 = (p_28*p_28)
+    t41 = t40*p_26
+    t42 = t0*t41
+    t43 = np.sin(p_30)
+    t44 = t20*t43
+    t45 = t44*t8
+    t46 = np.cos(p_30)
+    t47 = t20*t46
+    t48 = t47*t8
+    t49 = p_21*p_20
+    t50 = t12*t44
+    t51 = t26*t47
+    t52 = t50 + t51
+    del t50, t51
+    t53 = t52*t8
+    del t8
+    t54 = t49*t53
+    del t53
+    t55 = -t54
+    t56 = (1.0/(t19*t19))
+    del t19
+    t57 = ((1.0/8.0))*t56
+    t58 = t15*t57
+    t59 = t34*t58
+    t60 = p_8*p_24
+    t61 = p_14*p_22
+    t62 = t60 + t61
+    del t60, t61
+    t63 = -t2*t62 + t4*(p_1*t62 + p_2*t13)
+    del t62
+    t64 = t34*t37
+    t65 = t57*t7
+    t66 = p_24*t35 + p_23*t36
+    del t35, t36
+    t67 = t63*t66
+    t68 = -t57*t67*t7 + t64*t65
+    t69 = -t68
+    t70 = t29*t37
+    t71 = t57*t70
+    t72 = p_28*t4
+    t73 = (0.5)*t56
+    t74 = t12*t29
+    t75 = t73*t74
+    t76 = -t75
+    del t75
+    t77 = t15*t26
+    t78 = t7*(t73*t77 + t76)
+    t79 = p_2*t43
+    t80 = t73*t7
+    t81 = t46*t80
+    t82 = t34*t43
+    t83 = -t73*t82*t7 + t66*t81
+    t84 = t63*t80
+    t85 = t37*t81 - t43*t84
     del t81
-    t90 = t53*t80
-    t91 = t49*t90
-    t92 = t25*t29
-    t93 = t78*t85
-    t94 = t50*t80*t93
-    t95 = t87*t91
-    t96 = t25*t68
-    t97 = t46*t55
-    t98 = t70*t96
-    t99 = t83*t97
-    t100 = t43*t80
-    t101 = t100*t56
-    t102 = t49*t70
-    t103 = t102*t5
-    t104 = t11*t73
-    t105 = t104*t68
-    t106 = t105*t49*t5
-    t107 = t5*t55
-    t108 = t44*t68
-    del t44
-    t109 = t107*t108
-    t110 = ((1.0/4.0))*t18
-    t111 = t23*t7
-    del t7, t23
-    t112 = ((1.0/4.0))*t43
-    t113 = 2*p_0*p_25*p_28*t5*p_27 - t110*t111 - t111*t112
-    del t111
-    t114 = p_0*t30
-    t115 = t45*t5
-    t116 = p_0*t3
-    t117 = p_18*p_1*p_23*p_25*p_26*p_27 - p_18*t13 + p_6*p_1*p_23*p_25*p_26*p_27 - p_6*t13 + p_19*p_1*p_24*p_25*p_26*p_27 - p_19*t14 + p_12*p_1*p_24*p_25*p_26*p_27 - p_12*t14 - t116*t15 - t116*t17
-    t118 = p_18*p_1*p_24*p_25*p_26*p_27 - p_18*t14 + p_6*p_1*p_24*p_25*p_26*p_27 - p_6*t14 + p_19*p_1*p_22*p_25*p_26*p_27 - p_19*t33 + p_12*p_1*p_22*p_25*p_26*p_27 - p_12*t33 - t116*t34 - t116*t35
-    del t116
-    t119 = t22*t38
-    del t38
-    t120 = -p_0*t115 + (0.5)*p_2*t10*t117*t19*t22*t24*t5*t9 + p_25*t19*t22*t46*t47*p_21*p_20*p_27 + p_25*t19*t22*t53*t54*p_21*p_20*p_27 + ((1.0/16.0))*t10*t18*t24*t43*t66*t75*t9 - (1.0/16.0)*t104*t24*t83 - t114*t27 - t118*t119*t42
-    t121 = t114*t51
-    t122 = t11*t50
-    t123 = p_28*t80
-    del t80
-    t124 = t11*t46
-    t125 = t22*t60
-    t126 = t22*t59*t63
-    del t59
-    t127 = p_0*t5
-    t128 = t79*t82
-    t129 = t104*t69
-    t130 = t117*t42
-    t131 = t118*t41
-    t132 = t18*t30
-    t133 = t84*t85
-    t134 = -t100*t117*t79*t85 + ((1.0/4.0))*t104*t57*t90 - t11*t112*t123*t56 - t110*t122*t123 + t117*t126 + t118*t125 + t118*t133 + t121*t50 + t121*t56 + ((1.0/4.0))*t124*t63*t83 + t127*t128 - t127*t73*t84 - t129*t130 + t131*t132*t69
-    del t57, t83, t85, t100, t104, t121, t123
-    t135 = t127*t78
-    del t127
-    t136 = t135*t25
-    t137 = t25*t93
-    t138 = (0.5)*p_0*t24*t46*t5*t54*t66*t74*t75*t76*t77*p_21*p_20 + (0.5)*p_0*t24*t47*t5*t53*t66*t73*t74*t75*t76*p_21*p_20 + (0.5)*p_2*t117*t24*t46*t47*t5*t66*t74*t75*t76*p_21*p_20 + (0.5)*t10*t117*t24*t41*t46*t5*t54*t66*t67*t9*p_21*p_20 + (0.5)*t10*t117*t24*t47*t5*t66*t67*t73*t9*p_21*p_20 + (0.5)*t10*t118*t24*t5*t54*t66*t67*t77*t9*p_21*p_20 - t101*t136 - t109*t117*t25 - t118*t132*t49*t96 - t118*t137*t91 - t131*t30*t56*t96 - t136*t89
-    del t136
-    t139 = t25*t62
-    t140 = t64*p_26
-    t141 = t114*t140
-    del t114
-    t142 = t141*t61
-    del t61
-    t143 = t140*t22
-    del t140
-    t144 = t117*t143
-    t145 = t12*t144
-    t146 = t71*t77
-    del t71
-    t147 = t29*t65
-    t148 = t108*t147
-    t149 = t29*t96
-    t150 = t53*t96
-    t151 = (p_28*p_28*p_28*p_28)
-    t152 = t151*t68
-    t153 = t135*t152
-    t154 = t153*t36
-    t155 = ((1.0/4.0))*t77
-    t156 = t152*t29
-    t157 = t112*t135
-    t158 = t156*t157
-    t159 = t19*t66
-    t160 = ((1.0/4.0))*t151
-    t161 = t159*t160
-    t162 = t159*t31
-    t163 = t131*t160
-    del t131, t160
-    t164 = t162*t163
-    t165 = t152*t78
-    t166 = t165*t6
-    t167 = t117*t166
-    t168 = ((1.0/4.0))*t118
-    t169 = t168*t77
-    t170 = t166*t169
-    del t166
-    t171 = t135*t68
+    t86 = t12*t83 - t26*t85
+    del t83, t85
+    t87 = -t86
+    t88 = t15*t80
+    t89 = (p_25*p_25)*(p_27*p_27)
+    t90 = t40*t89
+    t91 = t90*(p_26*p_26*p_26)
+    t92 = t49*t91
+    t93 = p_0*t7
+    t94 = (p_26*p_26)
+    t95 = ((1.0/4.0))*t20
+    t96 = t1*(-t38*t94*t95 + 2*t93)
+    del t1, t38, t95
+    t97 = p_19 + p_12
+    t98 = -4*t97
+    t99 = p_18 + p_6
+    t100 = -4*t99
+    t101 = t4*(p_0*t13 + p_1*(p_22*t97 + p_24*t99)) + p_20*(p_22*t98 + p_24*t100)
+    t102 = t16*t40
+    t103 = t4*(p_0*t27 + p_1*(p_24*t97 + p_23*t99)) + p_20*(p_24*t98 + p_23*t100)
+    del t97, t98, t99, t100
+    t104 = ((1.0/16.0))*t56
+    t105 = t0*t40
+    t106 = -t4*(t22*t101*t102 - p_26*(t52*t49 + t105*(-p_0*t39 + t30*t103 - t94*t104*(t67 - t64))))
+    del t22, t52, t64, t67, t104
+    t107 = t7*t103
+    t108 = ((1.0/4.0))*t56
+    t109 = t108*t46
+    t110 = t57*t37
+    t111 = 8*p_0
+    t112 = t56*t7
+    t113 = t112*t101
+    t114 = t113*t66
+    t115 = t56*t63
+    t116 = ((1.0/8.0))*t4
+    t117 = t72*(t116*(t54*t111 + p_26*(8*t102*(-t57*t107*t63 + t34*t65*t101) + p_26*(-2*t49*(4*t12*(t82*t108 - t66*t109) + t26*(-t115*t43 + 4*t37*t109)) + t105*(p_2*(-8*t107*t110 + t114) + t111*t68)))) + t49*(t45*t101 + t48*t103))
+    del t54, t65, t68, t102, t109, t111
+    t118 = t80*t103
+    t119 = t80*t101
+    t120 = -t119*t26 + t12*t118
+    t121 = t92*(t4*(p_0*t86 + t120*t79) - 0.5*t43*(2*t119*t34 - t107*t115) + (0.5)*t46*(2*t120*t16 + t114 - 2*t37*t118))
+    del t86, t114, t118, t119, t120
+    t122 = (0.5)*t20*t42
+    t123 = t20*t93
+    del t20, t93
+    t124 = p_4*t21
+    t125 = (p_28*p_28*p_28)*t89
+    t126 = t125*p_26
+    t127 = -t73*t77 - t76
+    del t76
+    t128 = t43*t49
+    t129 = t128*p_26
+    t130 = t108*t7
+    t131 = t130*t101
+    t132 = t131*t29
+    t133 = -t132 + ((1.0/4.0))*t15*t56*t7*t103
+    del t132
+    t134 = t130*t70
+    t135 = t107*t108
+    t136 = t135*t37
+    t137 = t131*t66
+    t138 = t136 - t137
+    del t136, t137
+    t139 = t90*t94
+    del t90
+    t140 = t112*t101
+    t141 = t112*t103
+    t142 = t140*t29 - t141*t15
+    t143 = t112*(-t77 + t74)
+    del t74, t77
+    t144 = t12*t141 - t113*t26
+    del t113
+    t145 = -t144
+    t146 = t125*t94
+    del t125
+    t147 = t128*t146
+    del t128
+    t148 = t46*t49
+    t149 = t130*t34
+    t150 = t15*t149
+    t151 = t149*t101
+    t152 = t135*t63
     del t135
-    t172 = t171*t50*t64
-    t173 = t49*t64
-    t174 = t173*t53
-    t175 = t171*t174
-    t176 = t68*t78
-    del t68, t78
-    t177 = t176*t6
-    t178 = t118*t177
-    t179 = t117*t64
-    t180 = t118*t162
-    del t162
-    t181 = t141*t37
-    t182 = t118*t143
-    del t143
-    t183 = t12*t182
-    t184 = t105*t147
-    del t105, t147
-    t185 = t124*t55
-    del t124
-    t186 = t110*t154
-    t187 = ((1.0/4.0))*t73
-    t188 = t167*t187
-    t189 = t168*t93
-    del t93, t168
-    t190 = t156*t189
-    del t156
-    t191 = t55*t64
-    t192 = t171*t191*t46
-    del t171
-    t193 = t56*t64
-    t194 = (1.0/np.cos(p_29 + p_30))
-    t195 = t194*t47
-    t196 = t194*t54
-    t197 = p_5*t30
-    t198 = p_5*t3
-    del t3
-    t199 = p_11*p_1*p_23*p_25*p_26*p_27 - p_11*t13 + p_17*p_1*p_24*p_25*p_26*p_27 - p_17*t14 - t15*t198 - t17*t198
-    del t13, t15, t17
-    t200 = p_11*p_1*p_24*p_25*p_26*p_27 - p_11*t14 + p_17*p_1*p_22*p_25*p_26*p_27 - p_17*t33 - t198*t34 - t198*t35
-    del t14, t33, t34, t35, t198
-    t201 = t119*t200
-    t202 = t197*t51
-    del t51
-    t203 = t200*t69
-    del t69
-    t204 = p_5*t5
-    t205 = t204*t87
-    del t87
-    t206 = t199*t25
-    del t25
-    t207 = t200*t49
-    del t49
-    t208 = t30*t41
-    t209 = t199*t96
-    t210 = t200*t96
-    t211 = t119*t199
-    del t119
-    t212 = t141*t22
-    del t22, t141
-    t213 = t199*t212
-    t214 = t144*t197
-    del t144
-    t215 = t11*t203
-    t216 = t215*t77
-    t217 = t108*t199*t65
-    del t65, t108
-    t218 = t153*t200
-    del t153
-    t219 = t152*t199
-    del t152
-    t220 = t157*t219
-    del t157
-    t221 = t117*t200
-    t222 = t159*t30
-    t223 = t199*t222
-    t224 = t163*t223
-    del t163
-    t225 = t117*t165*t204
-    t226 = t165*t169*t204
-    del t165, t169
-    t227 = t176*t204
-    del t176
-    t228 = t118*t227
-    t229 = t118*t223
-    del t223
-    t230 = t200*t212
-    del t212
-    t231 = t182*t197
-    del t182
-    t232 = t18*t215
-    del t215
-    t233 = t129*t199
-    del t129
-    t234 = t110*t218
+    t153 = t151 - t152
+    del t151, t152
+    t154 = t146*t148
+    del t146
+    t155 = (1.0/np.cos(p_29 + p_30))
+    t156 = (0.5)*t155
+    t157 = t15*t44
+    t158 = t29*t47
+    t159 = t155*t7
+    t160 = t159*t44
+    t161 = -t155*t107*t47 - t160*t101
+    t162 = t155*t57
+    t163 = t162*(-t82 + t46*t66)
+    del t82, t162
+    t164 = t155*(t57*t43*t63 - t46*t110)
+    t165 = t155*t133
+    t166 = t16*t46
+    t167 = t155*t138
+    t168 = t155*t153
+    t169 = (p_28*p_28*p_28*p_28)*t89*t94
+    del t89
+    t170 = p_11*p_24
+    t171 = p_17*p_22
+    t172 = t170 + t171
+    del t170, t171
+    t173 = -t2*t172 + t4*(p_1*t172 + p_5*t13)
+    del t13, t172
+    t174 = p_11*p_23
+    t175 = p_17*p_24
+    t176 = t174 + t175
+    del t174, t175
+    t177 = -t2*t176 + t4*(p_1*t176 + p_5*t27)
+    del t2, t27, t176
+    t178 = t173*t57
+    del t57
+    t179 = t178*t34
+    t180 = t177*t110
     del t110
-    t235 = t187*t225
-    del t187
-    t236 = t189*t219
-    del t189, t219
-    num_beta_delta_a[0] = -t6*t8
-    num_beta_delta_a[1] = t12*t27 - t31*t32 + t39*t42 + t45*t6
-    num_beta_delta_a[2] = ((1.0/8.0))*p_4*t5*t64*t66*t73*t74*t75*t76*t77 + ((1.0/8.0))*p_2*t29*t43*t5*t64*t66*t74*t75*t76 + ((1.0/8.0))*t10*t29*t41*t5*t64*t66*t67*t73*t9 - t37*t60 - t42*t72 - t50*t52 - t52*t56 - t58*t62*t63 - t6*t79*t82 - t84*t86
-    num_beta_delta_a[3] = t101*t88 + t103*t18*t96 - t106*t92 - t107*t77*t98 + t109*t92 - t31*t41*t96*t97 + t42*t56*t98 - t73*t88*t91 + t86*t95 + t88*t89 - t88*t99 - t92*t94
+    t181 = t12*t177
+    del t12
+    t182 = t181*t73
+    t183 = t173*t26
+    del t26
+    t184 = t7*(-t182 + t73*t183)
+    t185 = t173*t80
+    t186 = t177*t37
+    del t37
+    t187 = p_5*t21
+    del t21
+    t188 = t182 - t73*t183
+    del t73, t182
+    t189 = t177*t131
+    del t131
+    t190 = t173*t107*t108 - t189
+    del t107, t108, t189
+    t191 = t130*t186
+    del t130
+    t192 = t140*t177 - t141*t173
+    del t140, t141
+    t193 = t112*(t181 - t183)
+    del t181, t183
+    t194 = t149*t173
+    del t149
+    t195 = t177*t47
+    del t47
+    t196 = t155*t190
+    t197 = 8*t55
+    del t55
+    t198 = t115*t29 - 8*t59
+    del t59
+    t199 = t16*t7
+    t200 = p_2*t7
+    del t7
+    t201 = 8*t4
+    t202 = t56*t66
+    del t56
+    t203 = ((1.0/8.0))*t94
+    t204 = 4*t133
+    del t133
+    t205 = 4*p_4
+    t206 = t112*t66
+    t207 = p_0*(4*t134 - t15*t206)
+    del t134
+    t208 = ((1.0/4.0))*t40
+    del t40
+    t209 = p_0*t143
+    del t143
+    t210 = t112*t63
+    del t63, t112
+    t211 = p_0*(4*t150 - t210*t29)
+    del t150
+    t212 = ((1.0/4.0))*t105
+    del t105
+    t213 = t0*p_26
+    del t0
+    t214 = t157 + t158
+    del t157, t158
+    t215 = t156*t42
+    del t156
+    t216 = 4*p_2
+    t217 = ((1.0/4.0))*t4
+    t218 = t177*t115 - 8*t179
+    del t115, t179
+    t219 = 4*p_5
+    t220 = p_0*(t173*t206 - 4*t191)
+    del t191, t206
+    t221 = p_0*t193
+    del t193
+    t222 = p_0*(t177*t210 - 4*t194)
+    del t194, t210
+    num_beta_delta_a[0] = -p_4*t9
+    num_beta_delta_a[1] = t42*(t15*t23 + t4*(p_4*t39 - t29*t30))
+    num_beta_delta_a[2] = t72*(t116*(p_4*t197 + t41*(t198*t199 + t201*(p_4*t69 - t200*(t58*t66 - t71)))) - t49*(t15*t45 + t29*t48))
+    num_beta_delta_a[3] = t92*(t4*(p_4*t87 + t78*t79) - t43*(t29*t84 - t34*t88) + t46*(t16*t78 - t66*t88 + t70*t80))
     den_beta_delta_a[0] = 1
-    den_beta_delta_a[1] = t113
-    den_beta_delta_a[2] = t120
-    den_beta_delta_a[3] = t134
-    den_beta_delta_a[4] = t138
-    num_p_delta_a[0] = t139
-    num_p_delta_a[1] = t142 - t145 + t146 - t148
-    num_p_delta_a[2] = -t102*t150 + t112*t167 + t122*t149 + t130*t161*t70 + t154*t155 - t158 - t164 - t170
-    num_p_delta_a[3] = -t103*t159*t179 + t172*t29 + t173*t180 + t174*t178 - t175*t36 - t177*t179*t50
+    den_beta_delta_a[1] = t96
+    den_beta_delta_a[2] = t106
+    den_beta_delta_a[3] = t117
+    den_beta_delta_a[4] = t121
+    num_p_delta_a[0] = t122*t29
+    num_p_delta_a[1] = t126*(t123*t29 - t124*t103 + t203*(t15*t202 - 8*t71))
+    num_p_delta_a[2] = t139*(t127*t129 + t208*(t16*t204 - t4*(-t138*t205 + t207)))
+    num_p_delta_a[3] = t147*(t142 + t4*(p_4*t145 + t209))
     den_p_delta_a[0] = 1
-    den_p_delta_a[1] = t113
-    den_p_delta_a[2] = t120
-    den_p_delta_a[3] = t134
-    den_p_delta_a[4] = t138
-    num_r_delta_a[0] = t39
-    num_r_delta_a[1] = t181 - t183 + t184 - t72
-    num_r_delta_a[2] = ((1.0/4.0))*p_0*t151*t29*t5*t66*t67*t73*t74*t76 + ((1.0/4.0))*p_4*t118*t151*t18*t5*t66*t67*t74*t76 + ((1.0/4.0))*p_2*t117*t151*t36*t5*t66*t67*t74*t76 + (0.5)*t10*t24*t36*t53*t54*t66*t67*t9*p_21*p_20 - t149*t185 - t186 - t188 - t190
-    num_r_delta_a[3] = p_0*t36*t5*t53*t54*t64*t66*t67*t74*t76*p_21*p_20 + p_4*t117*t46*t5*t54*t64*t66*t67*t74*t76*p_21*p_20 + t10*t117*t19*t36*t5*t54*t64*t66*t9*p_21*p_20 - t178*t193 - t180*t191 - t192*t29
+    den_p_delta_a[1] = t96
+    den_p_delta_a[2] = t106
+    den_p_delta_a[3] = t117
+    den_p_delta_a[4] = t121
+    num_r_delta_a[0] = t122*t15
+    num_r_delta_a[1] = t126*(t123*t15 - t124*t101 + t198*t203)
+    num_r_delta_a[2] = -t91*(t127*t148 - t212*(p_2*t204 + t153*t205 - t211))
+    num_r_delta_a[3] = -t154*(t142 + t213*(-p_4*t144 + t209))
     den_r_delta_a[0] = 1
-    den_r_delta_a[1] = t113
-    den_r_delta_a[2] = t120
-    den_r_delta_a[3] = t134
-    den_r_delta_a[4] = t138
-    num_phi_delta_a[1] = t139*t196 + t195*t39
-    num_phi_delta_a[2] = t142*t196 - t145*t196 + t146*t196 - t148*t196 + t181*t195 - t183*t195 + t184*t195 - t195*t72
-    num_phi_delta_a[3] = ((1.0/4.0))*p_0*t151*t194*t29*t47*t5*t66*t67*t73*t74*t76 + ((1.0/4.0))*p_0*t151*t194*t36*t5*t54*t66*t67*t74*t76*t77 + ((1.0/4.0))*p_4*t117*t151*t194*t43*t5*t54*t66*t67*t74*t76 + ((1.0/4.0))*p_4*t118*t151*t18*t194*t47*t5*t66*t67*t74*t76 + ((1.0/4.0))*p_2*t117*t151*t194*t36*t47*t5*t66*t67*t74*t76 + ((1.0/4.0))*t10*t117*t151*t19*t194*t36*t41*t5*t54*t66*t9 - t158*t196 - t164*t196 - t170*t196 - t186*t195 - t188*t195 - t190*t195
+    den_r_delta_a[1] = t96
+    den_r_delta_a[2] = t106
+    den_r_delta_a[3] = t117
+    den_r_delta_a[4] = t121
+    num_phi_delta_a[1] = t214*t215
+    num_phi_delta_a[2] = t126*(p_0*t159*t214 + p_4*t161 + t94*(t15*t163 + t164*t29))
+    num_phi_delta_a[3] = t169*(t165*t166 + t217*(t43*(-t155*t211 + t165*t216 + t168*t205) - t46*(t155*t207 - t167*t205)))
     den_phi_delta_a[0] = 1
-    den_phi_delta_a[1] = t113
-    den_phi_delta_a[2] = t120
-    den_phi_delta_a[3] = t134
-    den_phi_delta_a[4] = t138
-    num_beta_delta_r[0] = -p_5*t5*t8
-    num_beta_delta_r[1] = p_5*t115 + t197*t27 - t199*t30*t32 + t201*t42
-    num_beta_delta_r[2] = ((1.0/8.0))*p_5*t5*t64*t66*t73*t74*t75*t76*t77 + ((1.0/8.0))*p_2*t199*t43*t5*t64*t66*t74*t75*t76 + ((1.0/8.0))*t10*t199*t41*t5*t64*t66*t67*t73*t9 - t125*t200 - t126*t199 - t128*t204 - t132*t203*t41 - t133*t200 - t202*t50 - t202*t56
-    num_beta_delta_r[3] = t101*t205 - t106*t206 + t109*t206 + t132*t207*t96 + t137*t207*t90 - t204*t73*t95 + t205*t89 - t205*t99 - t206*t94 - t208*t209*t97 + t208*t210*t56 - t210*t30*t55*t77
+    den_phi_delta_a[1] = t96
+    den_phi_delta_a[2] = t106
+    den_phi_delta_a[3] = t117
+    den_phi_delta_a[4] = t121
+    num_beta_delta_r[0] = -p_5*t9
+    num_beta_delta_r[1] = t42*(t173*t23 + t4*(p_5*t39 - t177*t30))
+    num_beta_delta_r[2] = t72*(t116*(p_5*t197 + t41*(t199*t218 + t201*(p_5*t69 - t200*(t178*t66 - t180)))) - t49*(t173*t45 + t177*t48))
+    num_beta_delta_r[3] = t92*(t4*(p_5*t87 + t184*t79) - t43*(t177*t84 - t185*t34) + t46*(t16*t184 - t185*t66 + t186*t80))
     den_beta_delta_r[0] = 1
-    den_beta_delta_r[1] = t113
-    den_beta_delta_r[2] = t120
-    den_beta_delta_r[3] = t134
-    den_beta_delta_r[4] = t138
-    num_p_delta_r[0] = t211
-    num_p_delta_r[1] = t213 - t214 + t216 - t217
-    num_p_delta_r[2] = -t11*t150*t207 + t112*t225 + t122*t209 + t155*t218 + t161*t208*t221 - t220 - t224 - t226
-    num_p_delta_r[3] = t172*t199 - t173*t221*t222 + t173*t229 + t174*t228 - t175*t200 - t179*t227*t50
+    den_beta_delta_r[1] = t96
+    den_beta_delta_r[2] = t106
+    den_beta_delta_r[3] = t117
+    den_beta_delta_r[4] = t121
+    num_p_delta_r[0] = t122*t177
+    num_p_delta_r[1] = t126*(t123*t177 - t187*t103 + t203*(t173*t202 - 8*t180))
+    num_p_delta_r[2] = t139*(t129*t188 + t208*(4*t16*t190 + t4*(t138*t219 + t220)))
+    num_p_delta_r[3] = t147*(t192 + t4*(p_5*t145 + t221))
     den_p_delta_r[0] = 1
-    den_p_delta_r[1] = t113
-    den_p_delta_r[2] = t120
-    den_p_delta_r[3] = t134
-    den_p_delta_r[4] = t138
-    num_r_delta_r[0] = t201
-    num_r_delta_r[1] = t230 - t231 - t232 + t233
-    num_r_delta_r[2] = ((1.0/4.0))*p_0*t151*t199*t5*t66*t67*t73*t74*t76 + ((1.0/4.0))*p_5*t118*t151*t18*t5*t66*t67*t74*t76 + ((1.0/4.0))*p_2*t117*t151*t200*t5*t66*t67*t74*t76 + (0.5)*t10*t200*t24*t53*t54*t66*t67*t9*p_21*p_20 - t185*t209 - t234 - t235 - t236
-    num_r_delta_r[3] = p_0*t200*t5*t53*t54*t64*t66*t67*t74*t76*p_21*p_20 + p_5*t117*t46*t5*t54*t64*t66*t67*t74*t76*p_21*p_20 + t10*t117*t19*t200*t5*t54*t64*t66*t9*p_21*p_20 - t191*t229 - t192*t199 - t193*t228
+    den_p_delta_r[1] = t96
+    den_p_delta_r[2] = t106
+    den_p_delta_r[3] = t117
+    den_p_delta_r[4] = t121
+    num_r_delta_r[0] = t122*t173
+    num_r_delta_r[1] = t126*(t123*t173 - t187*t101 + t203*t218)
+    num_r_delta_r[2] = -t91*(t148*t188 - t212*(t153*t219 + t190*t216 + t222))
+    num_r_delta_r[3] = -t154*(t192 + t213*(-p_5*t144 + t221))
     den_r_delta_r[0] = 1
-    den_r_delta_r[1] = t113
-    den_r_delta_r[2] = t120
-    den_r_delta_r[3] = t134
-    den_r_delta_r[4] = t138
-    num_phi_delta_r[1] = t195*t201 + t196*t211
-    num_phi_delta_r[2] = t195*t230 - t195*t231 - t195*t232 + t195*t233 + t196*t213 - t196*t214 + t196*t216 - t196*t217
-    num_phi_delta_r[3] = ((1.0/4.0))*p_0*t151*t194*t199*t47*t5*t66*t67*t73*t74*t76 + ((1.0/4.0))*p_0*t151*t194*t200*t5*t54*t66*t67*t74*t76*t77 + ((1.0/4.0))*p_5*t117*t151*t194*t43*t5*t54*t66*t67*t74*t76 + ((1.0/4.0))*p_5*t118*t151*t18*t194*t47*t5*t66*t67*t74*t76 + ((1.0/4.0))*p_2*t117*t151*t194*t200*t47*t5*t66*t67*t74*t76 + ((1.0/4.0))*t10*t117*t151*t19*t194*t200*t41*t5*t54*t66*t9 - t195*t234 - t195*t235 - t195*t236 - t196*t220 - t196*t224 - t196*t226
+    den_r_delta_r[1] = t96
+    den_r_delta_r[2] = t106
+    den_r_delta_r[3] = t117
+    den_r_delta_r[4] = t121
+    num_phi_delta_r[1] = t215*(t173*t44 + t195)
+    num_phi_delta_r[2] = t126*(p_0*(t159*t195 + t160*t173) + p_5*t161 + t94*(t163*t173 + t164*t177))
+    num_phi_delta_r[3] = t169*(t166*t196 + t217*(t43*(t155*t222 + t168*t219 + t196*t216) + t46*(t155*t220 + t167*t219)))
     den_phi_delta_r[0] = 1
-    den_phi_delta_r[1] = t113
-    den_phi_delta_r[2] = t120
-    den_phi_delta_r[3] = t134
-    den_phi_delta_r[4] = t138
+    den_phi_delta_r[1] = t96
+    den_phi_delta_r[2] = t106
+    den_phi_delta_r[3] = t117
+    den_phi_delta_r[4] = t121
 
 
 def _transfer_function_coefficients(p):
@@ -671,7 +694,7 @@ def _transfer_function_coefficients(p):
 
     Notes
     -----
-    1270 operations (sympy.count_ops after CSE), 237 temporaries.
+    677 operations (sympy.count_ops after CSE), 223 temporaries.
     """
     p = _argument(p, "p", 31)
     batch = _batch({ "p": p })

@@ -137,61 +137,64 @@ def _block(a, lo, hi):
 
 
 def _state_matrices_kernel(p, A, B):
-    # 193 operations (sympy.count_ops after CSE), 30 temporaries
+    # 125 operations (sympy.count_ops after CSE), 34 temporaries
     # Arguments: slots of one point (shape (len,)) or of a block (shape (len, n)).
     # Outputs: flat views, (size,) or (n, size), written through their transpose.
     p_0, p_1, p_2, p_3, p_4, p_5, p_6, p_7, p_8, p_9, p_10, p_11, p_12, p_13, p_14, p_15, p_16, p_17, p_18, p_19, p_20, p_21, p_22, p_23, p_24, p_25, p_26, p_27, p_28, p_29, p_30, p_31, p_32, p_33 = p
     A = A.T
     B = B.T
-    t0 = 8*p_25
-    t1 = 4*p_25
-    t2 = p_28*p_30
-    t3 = t2*p_29
-    t4 = p_10*t3
-    t5 = p_5*t3
-    t6 = 2*t5
-    t7 = 2*p_20
-    t8 = (1.0/p_25)
-    t9 = p_31*t8
-    t10 = (1.0/(t1 + t5))
-    t11 = t10*t2
-    t12 = (0.5)*t11
-    t13 = (p_31*p_31)
-    t14 = t12*t13*t8
-    del t8
-    t15 = t10*t3
+    t0 = 2*p_0 + p_3 - 2*p_20 - p_21
+    t1 = p_28*p_30
+    t2 = t1*p_29
+    t3 = (1.0/p_25)
+    t4 = p_31*t3
+    t5 = 4*p_25
+    t6 = p_5*t2 + t5
+    t7 = (1.0/t6)
+    t8 = t1*t7
+    t9 = (0.5)*t8
+    t10 = p_1 + p_4
+    t11 = (p_31*p_31)
+    t12 = t11*t3*t9
+    del t3
+    t13 = p_6*t2 - t5
+    t14 = -t6
+    t15 = t2*t7
     t16 = np.cos(p_33)
     t17 = np.sin(p_33)
-    t18 = t10*p_26
-    t19 = 2*p_0
-    t20 = 2*t11
+    t18 = t7*p_26
+    t19 = -t0
+    t20 = 2*t8
     t21 = p_31*t20
-    t22 = p_6*t3
+    t22 = -t13
     t23 = t17*t18
-    t24 = p_15*t3
-    del t3
-    t25 = (1.0/p_27)
-    t26 = p_31*t25
-    t27 = (0.5)*t15
-    t28 = t13*t25*t27
-    del t13
-    t29 = (p_29*p_29)
-    A[0] = t12*t9*(-p_1*t0 - p_1*t6 + 2*p_10*p_0*p_28*p_29*p_30 + p_10*p_3*p_28*p_29*p_30 - p_8*t1 - p_8*t5 + 2*p_5*p_18*p_28*p_29*p_30 + p_5*p_19*p_28*p_29*p_30 + 8*p_18*p_25 + 4*p_19*p_25 - p_21*t4 - t4*t7)
-    A[1] = t14*(p_1*t4 - p_9*t1 - p_9*t5 + p_0*t1 + p_0*t5 + p_4*t4)
-    A[2] = ((1.0/4.0))*t15*t9*(p_10*p_6*p_28*p_29*p_30 - p_10*t1 - p_11*t1 - p_11*t5)
-    A[3] = t18*(p_10*p_28*t17*p_29*p_30 - t1*t16 - t16*t5)
-    A[4] = t20*(-p_3 + 2*p_20 + p_21 - t19)
-    A[5] = -t21*(p_1 + p_4)
-    A[6] = t10*(-t22 + 4*p_25)
-    A[7] = -t1*t23/p_31
-    A[8] = t26*t27*(-p_3*t24 + p_21*t24 + p_2*t0 + p_2*t6 + p_22*t0 + p_22*t6 + p_23*t1 + p_23*t5 + p_13*t1 + p_13*t5 - t19*t24 + t24*t7)
-    A[9] = t28*(-p_1*t24 - p_4*t24 + p_24*t1 + p_24*t5 + p_14*t1 + p_14*t5)
-    A[10] = ((1.0/4.0))*t11*t26*t29*(p_15*t1 - p_15*t22 + p_16*t1 + p_16*t5)
-    A[11] = -p_15*t2*t23*t25*t29*p_25
+    t24 = (1.0/p_27)
+    t25 = p_31*t24
+    t26 = (0.5)*t15
+    t27 = t11*t24*t26
+    del t11
+    t28 = (p_29*p_29)
+    t29 = p_7*t2
+    t30 = 2*p_1 + p_8 - 2*p_18 - p_19
+    t31 = p_9 - p_0
+    t32 = 2*p_2 + 2*p_22 + p_23 + p_13
+    t33 = p_24 + p_14
+    A[0] = t4*t9*(t2*(p_10*t0 - p_5*t30) - t5*t30)
+    A[1] = t12*(t2*(p_10*t10 - p_5*t31) - t5*t31)
+    A[2] = ((1.0/4.0))*t15*t4*(p_10*t13 + p_11*t14)
+    A[3] = -t18*(t16*t5 - t2*(p_10*t17 - p_5*t16))
+    A[4] = t19*t20
+    A[5] = -t10*t21
+    A[6] = t22*t7
+    A[7] = -t23*t5/p_31
+    A[8] = t25*t26*(t2*(p_5*t32 + p_15*t19) + t5*t32)
+    A[9] = t27*(t2*(p_5*t33 - p_15*t10) + t5*t33)
+    A[10] = ((1.0/4.0))*t25*t28*t8*(p_15*t22 + p_16*t6)
+    A[11] = -p_15*t1*t23*t24*t28*p_25
     A[14] = 1
-    B[0] = t14*(p_10*p_7*p_28*p_29*p_30 - p_12*t1 - p_12*t5)
+    B[0] = t12*(p_10*t29 + p_12*t14)
     B[1] = -p_7*t21
-    B[2] = t28*(-p_7*t24 + p_17*t1 + p_17*t5)
+    B[2] = -t27*(p_15*t29 - p_17*t6)
 
 
 def state_matrices(p):
@@ -219,7 +222,7 @@ def state_matrices(p):
 
     Notes
     -----
-    193 operations (sympy.count_ops after CSE), 30 temporaries.
+    125 operations (sympy.count_ops after CSE), 34 temporaries.
     """
     p = _argument(p, "p", 34)
     batch = _batch({ "p": p })
@@ -240,7 +243,7 @@ def state_matrices(p):
 
 
 def _transfer_function_coefficients_kernel(p, num_u_delta_e, den_u_delta_e, num_alpha_delta_e, den_alpha_delta_e, num_q_delta_e, den_q_delta_e, num_theta_delta_e, den_theta_delta_e):
-    # 542 operations (sympy.count_ops after CSE), 119 temporaries
+    # 356 operations (sympy.count_ops after CSE), 103 temporaries
     # Arguments: slots of one point (shape (len,)) or of a block (shape (len, n)).
     # Outputs: flat views, (size,) or (n, size), written through their transpose.
     p_0, p_1, p_2, p_3, p_4, p_5, p_6, p_7, p_8, p_9, p_10, p_11, p_12, p_13, p_14, p_15, p_16, p_17, p_18, p_19, p_20, p_21, p_22, p_23, p_24, p_25, p_26, p_27, p_28, p_29, p_30, p_31, p_32, p_33 = p
@@ -255,176 +258,164 @@ def _transfer_function_coefficients_kernel(p, num_u_delta_e, den_u_delta_e, num_
     t0 = 4*p_25
     t1 = p_28*p_30
     t2 = t1*p_29
-    t3 = p_5*t2
-    t4 = t0 + t3
-    t5 = (1.0/t4)
-    t6 = t1*t5
-    del t1
-    t7 = (1.0/p_25)
-    t8 = p_10*p_7*p_28*p_29*p_30 - p_12*t0 - p_12*t3
-    t9 = t7*t8
-    t10 = (p_31*p_31)
+    t3 = p_5*t2 + t0
+    t4 = (1.0/t3)
+    t5 = p_7*t2
+    t6 = -t3
+    t7 = p_10*t5 + p_12*t6
+    t8 = (p_31*p_31)
+    t9 = t8*t1
+    t10 = (1.0/p_25)
     t11 = (0.5)*t10
-    t12 = (p_28*p_28)
-    t13 = (p_31*p_31*p_31)
-    t14 = (p_30*p_30)
-    t15 = p_1 + p_4
-    t16 = (1.0/(t4*t4))
-    t17 = p_10*t2
-    t18 = p_1*t17 - p_9*t0 - p_9*t3 + p_0*t0 + p_0*t3 + p_4*t17
-    t19 = t18*t7
-    t20 = t12*t14
-    t21 = t16*t20
-    t22 = t13*t21
-    t23 = p_7*t22
-    t24 = p_6*t2
-    t25 = p_15*t0 - p_15*t24 + p_16*t0 + p_16*t3
-    t26 = (1.0/p_27)
-    t27 = (p_29*p_29)
-    t28 = t26*t27
-    t29 = t25*t28
-    t30 = p_15*t2
-    t31 = -p_7*t30 + p_17*t0 + p_17*t3
-    t32 = p_10*p_6*p_28*p_29*p_30 - p_10*t0 - p_11*t0 - p_11*t3
-    t33 = t11*t21
-    t34 = p_15*t28
-    t35 = np.sin(p_33)
-    t36 = t35*p_26
-    t37 = t36*t8
-    t38 = t34*t37
-    t39 = t26*t31
-    t40 = t11*t2
-    t41 = t39*t40
-    t42 = np.cos(p_33)
-    t43 = p_10*p_28*t35*p_29*p_30 - t0*t42 - t3*t42
-    del t42
-    t44 = t43*p_26
-    t45 = t16*t44
-    t46 = (p_31*p_31*p_31*p_31)
-    t47 = ((1.0/4.0))*t29
-    t48 = t46*t47
-    t49 = (1.0/(t4*t4*t4))
-    del t4
-    t50 = (p_28*p_28*p_28)
-    t51 = (p_30*p_30*p_30)
-    t52 = t49*t50*t51
-    t53 = t28*t32*t7
-    del t28
-    t54 = ((1.0/4.0))*t46
-    t55 = t15*t52
-    t56 = p_7*t52
-    t57 = t19*t56
-    t58 = -p_1*t30 - p_4*t30 + p_24*t0 + p_24*t3 + p_14*t0 + p_14*t3
-    t59 = t53*t58
-    t60 = t39*p_29
-    t61 = t20*t49
-    del t20
-    t62 = t54*t61
-    t63 = -t24 + 4*p_25
-    del t24
-    t64 = t19*t63
-    t65 = t26*t58
-    t66 = t65*p_29
-    t67 = t63*t66
-    t68 = t18*t34*t36
-    t69 = t13*t56
-    t70 = t13*t61
-    t71 = p_31*t6
-    t72 = 8*p_25
-    t73 = 2*t3
-    t74 = 2*p_20
-    t75 = -p_1*t72 - p_1*t73 + 2*p_10*p_0*p_28*p_29*p_30 + p_10*p_3*p_28*p_29*p_30 - p_8*t0 - p_8*t3 + 2*p_5*p_18*p_28*p_29*p_30 + p_5*p_19*p_28*p_29*p_30 + 8*p_18*p_25 + 4*p_19*p_25 - p_21*t17 - t17*t74
-    del t17
-    t76 = t7*t75
-    t77 = (0.5)*t76
-    t78 = 2*p_28*p_31*t15*t5*p_30 - t47*t71 - t71*t77
-    del t71
-    t79 = t29*t33
-    t80 = t16*t63
-    t81 = 2*p_0
-    t82 = -p_3 + 2*p_20 + p_21 - t81
-    t83 = t10*t21
-    t84 = t82*t83
-    t85 = t15*t76
-    t86 = -p_3*t30 + p_21*t30 + p_2*t72 + p_2*t73 + p_22*t72 + p_22*t73 + p_23*t0 + p_23*t3 + p_13*t0 + p_13*t3 + t30*t74 - t30*t81
-    del t0, t3, t30, t72, t73, t74, t81
-    t87 = t53*t86
-    t88 = p_15*p_28*t26*t27*t35*t5*p_26*p_25*p_30 + ((1.0/8.0))*t10*t12*t14*t16*t25*t26*t27*t7*t75 - t15*t79 - t19*t84 - t40*t65*t80 - t83*t85 - (1.0/8.0)*t83*t87
-    del t25, t40
-    t89 = 2*p_31
-    t90 = t36*p_25
-    t91 = t21*t34*t90
-    t92 = t16*t2*t89*t90
-    del t90
-    t93 = t13*t52
-    t94 = t82*t93
-    t95 = t47*t94
-    t96 = (0.5)*p_31
-    t97 = t36*t75
-    t98 = t34*t97
-    del t34
-    t99 = t26*t86
-    t100 = t99*p_29
-    t101 = ((1.0/4.0))*t70
-    t102 = -t100*t101*t64 + t101*t67*t76 - (1.0/4.0)*t13*t55*t87 + t15*t89*t91 + t19*t95 - t2*t45*t96*t99 - t21*t96*t98 + t47*t85*t93 - (1.0/4.0)*t59*t94 + t65*t92
-    del t2, t21, t65, t85, t87, t93, t94, t96, t99
-    t103 = t52*t82
-    t104 = t10*t103
-    t105 = t10*t61
-    del t61
-    t106 = t105*t66
-    t107 = t44*t82
-    t108 = t10*t98
-    del t98
-    t109 = t100*t105
-    t110 = t109*t44
-    t111 = t10*t12*t14*t18*t26*t35*t49*t86*p_29*p_26 - t104*t68 - t106*t107 - t106*t97 - t108*t55 - t110*t15
-    del t10, t106
-    t112 = p_7*t89
-    del t89
-    t113 = t60*t76
-    t114 = t105*t60
-    del t105
-    t115 = t41*t5
+    t12 = (p_29*p_29)
+    t13 = -p_15*t5 + p_17*t3
     del t5
-    t116 = -(1.0/4.0)*t113*t22 + t12*t13*t14*t15*t16*t26*t31*p_29 + ((1.0/4.0))*t12*t13*t14*t16*t26*t7*t8*t86*p_29 - t23*t66
-    t117 = (0.5)*t46
-    t118 = (0.5)*p_7*t26*t46*t49*t50*t51*t58*t7*t75*p_29 - t100*t117*t57 - t103*t117*t19*t60 + (0.5)*t15*t26*t46*t49*t50*t51*t7*t8*t86*p_29 - t15*t46*t52*t60*t77 + (0.5)*t26*t46*t49*t50*t51*t58*t7*t8*t82*p_29
-    del t46, t75, t77, t100, t103, t117
-    num_u_delta_e[0] = t11*t6*t9
-    num_u_delta_e[1] = t12*t13*t14*t15*t16*t7*t8 + ((1.0/8.0))*t12*t13*t14*t16*t26*t27*t31*t32*t7 - t19*t23 - (1.0/8.0)*t22*t29*t9
-    num_u_delta_e[2] = -t15*t48*t52*t9 + t31*t53*t54*t55 + t33*t38 + t41*t45 + t48*t57 - t54*t56*t59 + t60*t62*t64 - t62*t67*t9
-    num_u_delta_e[3] = -p_7*t44*t66*t70 + p_15*t13*t15*t26*t27*t35*t49*t50*t51*t8*p_26 + t12*t13*t14*t15*t26*t31*t43*t49*p_29*p_26 + t12*t13*t14*t26*t35*t49*t58*t8*p_29*p_26 - t18*t36*t60*t70 - t68*t69
+    t14 = p_6*t2 - t0
+    t15 = p_10*t14 + p_11*t6
+    del t6
+    t16 = (1.0/(t3*t3))
+    t17 = t10*t16
+    t18 = (1.0/p_27)
+    t19 = ((1.0/8.0))*t18
+    t20 = t15*t19*t17
+    t21 = -t14
+    del t14
+    t22 = p_15*t21 + p_16*t3
+    t23 = t7*t17
+    t24 = p_1 + p_4
+    t25 = p_9 - p_0
+    t26 = t2*(p_10*t24 - p_5*t25) - t0*t25
+    del t25
+    t27 = p_7*t26
+    t28 = (p_28*p_28)*(p_30*p_30)
+    t29 = (p_31*p_31*p_31)*t28
+    t30 = np.cos(p_33)
+    t31 = np.sin(p_33)
+    t32 = t2*(p_10*t31 - p_5*t30) - t30*t0
+    del t30
+    t33 = t16*t18
+    t34 = (0.5)*t33
+    t35 = t32*t34
+    t36 = t13*p_26
+    t37 = p_29*p_26
+    t38 = p_15*t31
+    t39 = t37*t38
+    t40 = (1.0/(t3*t3*t3))
+    del t3
+    t41 = t18*t40
+    t42 = t26*t41
+    t43 = t13*t42
+    t44 = ((1.0/4.0))*t10
+    t45 = p_24 + p_14
+    t46 = t2*(p_5*t45 - p_15*t24) + t0*t45
+    del t45
+    t47 = t7*t41
+    t48 = t13*t41
+    t49 = t15*t44
+    del t15
+    t50 = -t22*t44*t47 + t48*t49
+    t51 = t46*t41
+    t52 = t22*t44
+    t53 = t26*t41*t52 - t49*t51
+    t54 = t2*t8
+    t55 = t12*t22
+    t56 = ((1.0/4.0))*t18
+    t57 = 2*p_0 + p_3 - 2*p_20 - p_21
+    t58 = 2*p_1 + p_8 - 2*p_18 - p_19
+    t59 = t2*(p_10*t57 - p_5*t58) - t0*t58
+    del t58
+    t60 = (0.5)*t59
+    t61 = t10*t60
+    t62 = p_31*t1
+    t63 = 2*t24
+    t64 = t4*t62
+    del t62
+    t65 = -t64*(t55*t56 + t61 - t63)
+    t66 = t18*t4
+    t67 = t33*t46
+    t68 = t21*p_29
+    t69 = -t57
+    del t57
+    t70 = 2*p_2 + 2*p_22 + p_23 + p_13
+    t71 = t2*(p_5*t70 + p_15*t69) + t0*t70
+    del t0, t70
+    t72 = t18*t24
+    t73 = t16*t72
+    del t16
+    t74 = t59*t17
+    t75 = t1*(t12*t38*t66*p_26*p_25 - (1.0/8.0)*t8*(4*t67*t68 + t1*(-t12*(-8*t20*t71 + t22*(t18*t59*t17 - 4*t73)) + 8*t24*t74 + 8*t26*t69*t17)))
+    del t18, t26, t38
+    t76 = 2*t31
+    t77 = t33*p_25
+    t78 = t42*t71
+    t79 = t71*t41
+    t80 = t59*t41
+    t81 = -t80*t52 + t49*t79
+    del t49, t52
+    t82 = p_31*t2
+    t83 = 4*t39
+    t84 = 4*t2
+    t85 = 4*t44
+    t86 = t10*t80*t46
+    del t80
+    t87 = ((1.0/4.0))*t1
+    t88 = t82*(t87*(t83*(-t33*t60 + t77*t63) - t8*(t84*(t24*t81 - t53*t69) - t21*(-t85*t78 + t86))) - p_26*(t35*t71 - t67*t76*p_25))
+    del t33, t60, t63
+    t89 = t40*t72
+    del t40, t72
+    t90 = p_15*t2
+    t91 = t28*t37*t8
+    del t28
+    t92 = -t91*(t31*(t51*t59 - t78 + t90*(t42*t69 + t59*t89)) + t32*(t51*t69 + t71*t89))
+    del t42, t89
+    t93 = 2*p_7
+    t94 = t59*t41
+    del t59
+    t95 = t13*t94
+    t96 = (0.5)*t13*t54*t66
+    del t66
+    t97 = t7*t17
+    t98 = -t29*p_29*(p_7*t67 - t97*t71*t56 + t13*(-t73 + t74*t56))
+    del t56, t67, t73
+    t99 = 2*t11
+    t100 = t10*t71*t47
+    t101 = t46*t47
+    t102 = (0.5)*(p_28*p_28*p_28)*(p_31*p_31*p_31*p_31)*p_29*(p_30*p_30*p_30)*(p_7*(t86 - t99*t78) + t24*(t100 - 2*t48*t61) + t69*(t10*t101 - t99*t43))
+    del t10, t61, t78, t86, t99
+    num_u_delta_e[0] = t11*t4*t7*t9
+    num_u_delta_e[1] = t29*(t97*t24 + t12*(t13*t20 - t19*t22*t23) - t27*t17)
+    num_u_delta_e[2] = t54*(t35*t36 + t1*(t34*t39*t7 + t8*(t2*(p_7*t53 + t24*t50) + t21*t44*(t43 - t46*t47))))
+    num_u_delta_e[3] = t29*t37*(t31*(p_15*t1*p_29*(t24*t47 - t27*t41) + t101 - t43) - t32*(p_7*t51 - t13*t24*t41))
     den_u_delta_e[0] = 1
-    den_u_delta_e[1] = t78
-    den_u_delta_e[2] = t88
-    den_u_delta_e[3] = t102
-    den_u_delta_e[4] = t111
-    num_alpha_delta_e[0] = -t112*t6
-    num_alpha_delta_e[1] = p_7*t76*t83 + p_7*t79 + t41*t80 + t84*t9
-    num_alpha_delta_e[2] = ((1.0/4.0))*p_7*t13*t26*t27*t32*t49*t50*t51*t7*t86 - t101*t113*t63 - t112*t91 + ((1.0/4.0))*t12*t13*t14*t26*t49*t63*t7*t8*t86*p_29 + ((1.0/4.0))*t13*t26*t27*t31*t32*t49*t50*t51*t7*t82 - t39*t92 - t47*t69*t76 - t9*t95
-    num_alpha_delta_e[3] = p_7*t110 + t104*t38 + t107*t114 + t108*t56 - t109*t37 + t114*t97
+    den_u_delta_e[1] = t65
+    den_u_delta_e[2] = t75
+    den_u_delta_e[3] = t88
+    den_u_delta_e[4] = t92
+    num_alpha_delta_e[0] = -t93*t64
+    num_alpha_delta_e[1] = t9*(t13*t34*t68 + t1*(p_7*(t34*t55 + t74) + t23*t69))
+    num_alpha_delta_e[2] = -t82*(t87*(t83*t77*t93 - t8*(t84*(p_7*t81 + t50*t69) + t21*(-t85*t95 + t100))) + t36*t76*t77)
+    num_alpha_delta_e[3] = t91*(t31*(-t71*t47 + t90*(p_7*t94 + t69*t47) + t95) + t32*(p_7*t79 + t48*t69))
     den_alpha_delta_e[0] = 1
-    den_alpha_delta_e[1] = t78
-    den_alpha_delta_e[2] = t88
-    den_alpha_delta_e[3] = t102
-    den_alpha_delta_e[4] = t111
-    num_q_delta_e[0] = t115
-    num_q_delta_e[1] = t116
-    num_q_delta_e[2] = t118
+    den_alpha_delta_e[1] = t65
+    den_alpha_delta_e[2] = t75
+    den_alpha_delta_e[3] = t88
+    den_alpha_delta_e[4] = t92
+    num_q_delta_e[0] = t96
+    num_q_delta_e[1] = t98
+    num_q_delta_e[2] = t102
     den_q_delta_e[0] = 1
-    den_q_delta_e[1] = t78
-    den_q_delta_e[2] = t88
-    den_q_delta_e[3] = t102
-    den_q_delta_e[4] = t111
-    num_theta_delta_e[1] = t115
-    num_theta_delta_e[2] = t116
-    num_theta_delta_e[3] = t118
+    den_q_delta_e[1] = t65
+    den_q_delta_e[2] = t75
+    den_q_delta_e[3] = t88
+    den_q_delta_e[4] = t92
+    num_theta_delta_e[1] = t96
+    num_theta_delta_e[2] = t98
+    num_theta_delta_e[3] = t102
     den_theta_delta_e[0] = 1
-    den_theta_delta_e[1] = t78
-    den_theta_delta_e[2] = t88
-    den_theta_delta_e[3] = t102
-    den_theta_delta_e[4] = t111
+    den_theta_delta_e[1] = t65
+    den_theta_delta_e[2] = t75
+    den_theta_delta_e[3] = t88
+    den_theta_delta_e[4] = t92
 
 
 def _transfer_function_coefficients(p):
@@ -456,7 +447,7 @@ def _transfer_function_coefficients(p):
 
     Notes
     -----
-    542 operations (sympy.count_ops after CSE), 119 temporaries.
+    356 operations (sympy.count_ops after CSE), 103 temporaries.
     """
     p = _argument(p, "p", 34)
     batch = _batch({ "p": p })

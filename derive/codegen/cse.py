@@ -19,7 +19,7 @@ import sympy
 
 from derive.codegen.spec import Function, Output, SpecError
 
-__all__ = ["Program", "lower", "jacobian_outputs", "JacobianProgram", "CSE_OPTIONS"]
+__all__ = ["Program", "lower", "horner", "jacobian_outputs", "JacobianProgram", "CSE_OPTIONS"]
 
 #: Options passed to :func:`sympy.cse`. ``order="canonical"`` is required for byte-identical
 #: output across processes (``"none"`` depends on hash order); ``optimizations="basic"``
@@ -58,7 +58,7 @@ def _free(exprs) -> set:
     return out
 
 
-def cse_program(assignments, exprs, prefix="_c"):
+def cse_program(assignments, exprs, prefix="_c", optimizations=None):
     """Eliminate common subexpressions over a program's assignments and outputs.
 
     New temporaries are placed just before their first use, where all their operands are
@@ -72,6 +72,9 @@ def cse_program(assignments, exprs, prefix="_c"):
         The program's results.
     prefix : str
         Name prefix of the new temporaries (renamed at printing time).
+    optimizations : None or "basic"
+        Passed to :func:`sympy.cse` (``"basic"`` also shares subsets of the factors of
+        products and of the terms of sums; slower).
 
     Returns
     -------
@@ -92,7 +95,8 @@ def cse_program(assignments, exprs, prefix="_c"):
     if not rhs:
         return [], []
     symbols = _temporaries(prefix, _free(rhs) | set(lhs))
-    new, reduced = sympy.cse(rhs, symbols=symbols, **CSE_OPTIONS)
+    new, reduced = sympy.cse(rhs, symbols=symbols,
+                             **{**CSE_OPTIONS, "optimizations": optimizations})
     if not assignments:
         return list(new), list(reduced)
     # Position of each new temporary: before the first reduced rhs (or new temporary) using it.
@@ -176,9 +180,96 @@ def _fold_powers(assignments, exprs):
     return out, [rewrite(sympy.sympify(e)) for e in exprs]
 
 
+def _term(t):
+    """A product as (number, {base: positive integer exponent}, other factors)."""
+    coeff, args = t.as_coeff_mul()
+    powers, other = {}, []
+    for f in args:
+        base, e = f.as_base_exp()
+        if e.is_Integer and e > 0:
+            powers[base] = powers.get(base, 0) + int(e)
+        else:
+            other.append(f)
+    return coeff, powers, tuple(other)
+
+
+def _horner_terms(terms):
+    """Greedy multivariate Horner form of a sum of terms (see :func:`_term`): take out the
+    factor shared by most terms (ties broken by :func:`sympy.default_sort_key`, so the
+    result is deterministic) and recurse into both parts."""
+    counts = {}
+    for _, powers, _ in terms:
+        for b in powers:
+            counts[b] = counts.get(b, 0) + 1
+    most = max(counts.values(), default=0)
+    if most < 2:
+        return sympy.Add(*[c * sympy.Mul(*[b**e for b, e in p.items()], *o)
+                           for c, p, o in terms])
+    key = min((b for b, n in counts.items() if n == most), key=sympy.default_sort_key)
+    inside, rest = [], []
+    for c, p, o in terms:
+        if key in p:
+            p = dict(p)
+            p[key] -= 1
+            if not p[key]:
+                del p[key]
+            inside.append((c, p, o))
+        else:
+            rest.append((c, p, o))
+    inner = _horner_terms(inside)
+    taken = sympy.Mul(key, inner, evaluate=False) if inner.is_Add else key * inner
+    return sympy.Add(taken, _horner_terms(rest), evaluate=False) if rest else taken
+
+
+def horner(expr):
+    """Rewrite every sum in ``expr`` in greedy multivariate Horner form.
+
+    A sum of products such as the expanded entries of the linear models,
+    ``a*x*y + b*x*y + c*x``, becomes ``x*(c + y*(a + b))``: 4 operations instead of 7. The
+    rewrite is exact (only the order of floating-point operations changes).
+
+    Examples
+    --------
+    >>> import sympy
+    >>> a, b, c, x, y = sympy.symbols("a b c x y")
+    >>> e = horner(a*x*y + b*x*y + c*x)
+    >>> e, sympy.count_ops(e), sympy.expand(e - (a*x*y + b*x*y + c*x))
+    (x*(c + y*(a + b)), 4, 0)
+    """
+    expr = sympy.sympify(expr)
+    if expr.is_Atom:
+        return expr
+    args = [horner(a) for a in expr.args]
+    if expr.is_Add:
+        return _horner_terms([_term(a) for a in args])
+    return expr.func(*args)
+
+
 def _ops(assignments, exprs) -> int:
     return int(sum(sympy.count_ops(e) for _, e in assignments)
                + sum(sympy.count_ops(e) for e in exprs))
+
+
+def _cse_lowering(assignments, flat, staged, use_horner):
+    """One CSE lowering of a program (see :func:`lower`)."""
+    if use_horner:
+        assignments = [(s, horner(e)) for s, e in assignments]
+        flat = [horner(e) for e in flat]
+    if assignments:
+        assignments, flat = _propagate_copies(assignments, flat, scaled=True)
+    assignments, flat = cse_program(assignments, flat)
+    if staged:
+        # A program built in stages (forward Jacobians) exposes more sharing once copies
+        # and scaled copies are folded: repeat while the operation count falls.
+        best = _ops(assignments, flat)
+        for _ in range(3):
+            a2, f2 = _propagate_copies(assignments, flat, scaled=True)
+            a2, f2 = cse_program(*_fold_powers(a2, f2))
+            ops = _ops(a2, f2)
+            if ops >= best:
+                break
+            assignments, flat, best = a2, f2, ops
+    return assignments, flat
 
 
 def lower(function: Function, cse: bool = True) -> Program:
@@ -206,20 +297,23 @@ def lower(function: Function, cse: bool = True) -> Program:
     flat = [e for es in entries for e in es]
     assignments = list(function.replacements)
     if cse:
-        if assignments:
-            assignments, flat = _propagate_copies(assignments, flat, scaled=True)
-        assignments, flat = cse_program(assignments, flat)
-        if function.replacements:
-            # A program built in stages (forward Jacobians) exposes more sharing once copies
-            # and scaled copies are folded: repeat while the operation count falls.
-            best = _ops(assignments, flat)
-            for _ in range(3):
-                a2, f2 = _propagate_copies(assignments, flat, scaled=True)
-                a2, f2 = cse_program(*_fold_powers(a2, f2))
-                ops = _ops(a2, f2)
-                if ops >= best:
-                    break
-                assignments, flat, best = a2, f2, ops
+        # The cheaper of two lowerings: plain CSE, and the Horner form followed by CSE and
+        # a second CSE pass with the "basic" optimizations (products and sums that share
+        # some factors or terms) over the resulting short statements. The second pass is
+        # skipped for staged programs, where it saves < 1 % for 60 % more time. Measured
+        # in docs/codegen.md: 35-50 % fewer operations for the linear models and their
+        # transfer functions, 3 % for the rigid-body Jacobians; plain CSE stays best for
+        # the rigid-body f.
+        staged = bool(function.replacements)
+        best = None
+        for use_horner in (False, True):
+            a, f = _cse_lowering(assignments, flat, staged, use_horner)
+            if use_horner and not staged:
+                a, f = cse_program(a, f, optimizations="basic")
+            ops = _ops(a, f)
+            if best is None or ops < best[0]:
+                best = (ops, a, f)
+        _, assignments, flat = best
     elif assignments:
         sub = {}
         for s, e in assignments:

@@ -131,7 +131,7 @@ extern "C" {
 #define DIMENSIONAL_DERIVATIVES_P_alpha 54
 
 // dimensional_derivatives(p) -> X_u, X_alpha, X_alphadot, X_q, X_de, Z_u, Z_alpha, Z_alphadot, Z_q, Z_de, M_u, M_alpha, M_alphadot, M_q, M_de, Y_beta, Y_betadot, Y_p, Y_r, Y_da, Y_dr, L_beta, L_betadot, L_p, L_r, L_da, L_dr, N_beta, N_betadot, N_p, N_r, N_da, N_dr, X_Tu, X_dT, Z_Tu, Z_dT, M_Tu, M_Talpha, M_dT, L_Tbeta, N_Tbeta
-// 101 operations (sympy.count_ops after CSE), 25 temporaries
+// 100 operations (sympy.count_ops after CSE), 26 temporaries
 #define DIMENSIONAL_DERIVATIVES_DIMENSIONAL_DERIVATIVES_X_U_ROWS 1
 #define DIMENSIONAL_DERIVATIVES_DIMENSIONAL_DERIVATIVES_X_U_COLS 1
 #define DIMENSIONAL_DERIVATIVES_DIMENSIONAL_DERIVATIVES_X_U_SIZE 1

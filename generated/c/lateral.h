@@ -87,7 +87,7 @@ extern "C" {
 #define LATERAL_P_gamma 30
 
 // state_matrices(p) -> A, B
-// 320 operations (sympy.count_ops after CSE), 29 temporaries
+// 170 operations (sympy.count_ops after CSE), 48 temporaries
 #define LATERAL_STATE_MATRICES_A_ROWS 4
 #define LATERAL_STATE_MATRICES_A_COLS 4
 #define LATERAL_STATE_MATRICES_A_SIZE 16
@@ -98,7 +98,7 @@ void lateral_state_matrices(const double *p, double *A, double *B);
 void lateral_state_matrices_batch(size_t n, const double *p, double *A, double *B);
 
 // transfer_function_coefficients(p) -> num_beta_delta_a, den_beta_delta_a, num_p_delta_a, den_p_delta_a, num_r_delta_a, den_r_delta_a, num_phi_delta_a, den_phi_delta_a, num_beta_delta_r, den_beta_delta_r, num_p_delta_r, den_p_delta_r, num_r_delta_r, den_r_delta_r, num_phi_delta_r, den_phi_delta_r
-// 1270 operations (sympy.count_ops after CSE), 237 temporaries
+// 677 operations (sympy.count_ops after CSE), 223 temporaries
 #define LATERAL_TRANSFER_FUNCTION_COEFFICIENTS_NUM_BETA_DELTA_A_ROWS 4
 #define LATERAL_TRANSFER_FUNCTION_COEFFICIENTS_NUM_BETA_DELTA_A_COLS 1
 #define LATERAL_TRANSFER_FUNCTION_COEFFICIENTS_NUM_BETA_DELTA_A_SIZE 4

@@ -93,7 +93,7 @@ extern "C" {
 #define LONGITUDINAL_P_gamma 33
 
 // state_matrices(p) -> A, B
-// 193 operations (sympy.count_ops after CSE), 30 temporaries
+// 125 operations (sympy.count_ops after CSE), 34 temporaries
 #define LONGITUDINAL_STATE_MATRICES_A_ROWS 4
 #define LONGITUDINAL_STATE_MATRICES_A_COLS 4
 #define LONGITUDINAL_STATE_MATRICES_A_SIZE 16
@@ -104,7 +104,7 @@ void longitudinal_state_matrices(const double *p, double *A, double *B);
 void longitudinal_state_matrices_batch(size_t n, const double *p, double *A, double *B);
 
 // transfer_function_coefficients(p) -> num_u_delta_e, den_u_delta_e, num_alpha_delta_e, den_alpha_delta_e, num_q_delta_e, den_q_delta_e, num_theta_delta_e, den_theta_delta_e
-// 542 operations (sympy.count_ops after CSE), 119 temporaries
+// 356 operations (sympy.count_ops after CSE), 103 temporaries
 #define LONGITUDINAL_TRANSFER_FUNCTION_COEFFICIENTS_NUM_U_DELTA_E_ROWS 4
 #define LONGITUDINAL_TRANSFER_FUNCTION_COEFFICIENTS_NUM_U_DELTA_E_COLS 1
 #define LONGITUDINAL_TRANSFER_FUNCTION_COEFFICIENTS_NUM_U_DELTA_E_SIZE 4

@@ -183,7 +183,7 @@ void rigid_body_state_derivative(const double *x, const double *u, const double 
 void rigid_body_state_derivative_batch(size_t n, const double *x, const double *u, const double *p, double *f);
 
 // jacobians(x, u, p) -> f, dfdx, dfdu
-// 1412 operations (sympy.count_ops after CSE), 468 temporaries
+// 1367 operations (sympy.count_ops after CSE), 466 temporaries
 #define RIGID_BODY_JACOBIANS_F_ROWS 12
 #define RIGID_BODY_JACOBIANS_F_COLS 1
 #define RIGID_BODY_JACOBIANS_F_SIZE 12
