@@ -339,14 +339,14 @@ def _generated_derivatives(aircraft):
     """Values from ``generated.dimensional_derivatives``, or None when it cannot be used."""
     try:
         mod = importlib.import_module("generated.dimensional_derivatives")
-        outputs = mod.SIGNATURES["dimensional_derivatives"]["outputs"]
+        names = mod.SIGNATURES["dimensional_derivatives"]["names"]["d"]
         p = parameter_vector(aircraft, tuple(mod.PARAMETERS))
     except (ImportError, AttributeError, KeyError, TypeError):
         return None
-    values = mod.dimensional_derivatives(p)
-    if not isinstance(values, tuple | list) or len(values) != len(outputs):
+    values = np.ravel(mod.dimensional_derivatives(p))
+    if values.shape != (len(names),):
         return None
-    return {name: float(np.ravel(v)[0]) for (name, _), v in zip(outputs, values, strict=True)}
+    return {name: float(v) for name, v in zip(names, values, strict=True)}
 
 
 def dimensional_derivative_values(aircraft: Aircraft, prefer_generated: bool = True
@@ -360,9 +360,9 @@ def dimensional_derivative_values(aircraft: Aircraft, prefer_generated: bool = T
 
     The derivation takes a few seconds of SymPy; when the generated module
     ``generated.dimensional_derivatives`` exists (``PARAMETERS``; a function
-    ``dimensional_derivatives(p)`` with one ``(1, 1)`` output per parameter, named in
-    ``SIGNATURES["dimensional_derivatives"]["outputs"]``) and ``prefer_generated`` is true,
-    it is evaluated instead.
+    ``dimensional_derivatives(p)`` returning one vector ``d`` whose entries are named in
+    ``SIGNATURES["dimensional_derivatives"]["names"]["d"]``) and ``prefer_generated`` is
+    true, it is evaluated instead.
 
     Examples
     --------

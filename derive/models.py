@@ -212,9 +212,12 @@ def _dimensional_spec():
     used = set().union(*(sp.sympify(e).free_symbols for e in d.values()))
     names = tuple(n for n in RIGID_BODY_PARAMETERS if symbol(n) in used)
     p = _argument("p", names, doc="parameters (see PARAMETERS), stability-axis inertias")
-    outs = tuple(Output(k, sp.Matrix([[sp.sympify(v)]]), f"dimensional parameter {k}")
-                 for k, v in d.items())  # fmt: skip
-    fn = Function("dimensional_derivatives", ("p",), outs,
+    # one output vector with named entries (not one output per parameter): a batch then
+    # writes one memory stream, and a call from Python allocates one array
+    out = Output("d", sp.Matrix([sp.sympify(v) for v in d.values()]),
+                 "the dimensional parameters, in the order of SIGNATURES"
+                 '["dimensional_derivatives"]["names"]["d"]', vector=True, names=tuple(d))
+    fn = Function("dimensional_derivatives", ("p",), (out,),
                   "The dimensional stability parameters of Tables 7.1 and 7.2 (derived).")
     return ModelSpec(
         "dimensional_derivatives",

@@ -81,11 +81,15 @@ INPUTS = ()
 #: Parameter names in the order of ``p``.
 PARAMETERS = ('CL', 'CD', 'Cm', 'CL_u', 'CL_alpha', 'CL_alphadot', 'CL_q', 'CL_de', 'CD_u', 'CD_alpha', 'CD_alphadot', 'CD_q', 'CD_de', 'Cm_u', 'Cm_alpha', 'Cm_alphadot', 'Cm_q', 'Cm_de', 'Cy_beta', 'Cy_betadot', 'Cy_p', 'Cy_r', 'Cy_da', 'Cy_dr', 'Cl_beta', 'Cl_betadot', 'Cl_p', 'Cl_r', 'Cl_da', 'Cl_dr', 'Cn_beta', 'Cn_betadot', 'Cn_p', 'Cn_r', 'Cn_da', 'Cn_dr', 'CTx', 'CTx_u', 'CTz', 'CTz_u', 'CmT', 'CmT_u', 'CmT_alpha', 'ClT_beta', 'CnT_beta', 'm', 'Ixx', 'Iyy', 'Izz', 'S', 'b', 'cbar', 'rho', 'V', 'alpha')
 
-#: Function name -> argument (name, length) pairs and output (name, shape) pairs, in order.
+#: Function name -> argument (name, length) pairs and output (name, shape) pairs, in order;
+#: "names": output name -> the names of its entries (row-major), for outputs that have them.
 SIGNATURES = {
     "dimensional_derivatives": {
         "args": (("p", 55), ),
-        "outputs": (("X_u", (1, 1,)), ("X_alpha", (1, 1,)), ("X_alphadot", (1, 1,)), ("X_q", (1, 1,)), ("X_de", (1, 1,)), ("Z_u", (1, 1,)), ("Z_alpha", (1, 1,)), ("Z_alphadot", (1, 1,)), ("Z_q", (1, 1,)), ("Z_de", (1, 1,)), ("M_u", (1, 1,)), ("M_alpha", (1, 1,)), ("M_alphadot", (1, 1,)), ("M_q", (1, 1,)), ("M_de", (1, 1,)), ("Y_beta", (1, 1,)), ("Y_betadot", (1, 1,)), ("Y_p", (1, 1,)), ("Y_r", (1, 1,)), ("Y_da", (1, 1,)), ("Y_dr", (1, 1,)), ("L_beta", (1, 1,)), ("L_betadot", (1, 1,)), ("L_p", (1, 1,)), ("L_r", (1, 1,)), ("L_da", (1, 1,)), ("L_dr", (1, 1,)), ("N_beta", (1, 1,)), ("N_betadot", (1, 1,)), ("N_p", (1, 1,)), ("N_r", (1, 1,)), ("N_da", (1, 1,)), ("N_dr", (1, 1,)), ("X_Tu", (1, 1,)), ("X_dT", (1, 1,)), ("Z_Tu", (1, 1,)), ("Z_dT", (1, 1,)), ("M_Tu", (1, 1,)), ("M_Talpha", (1, 1,)), ("M_dT", (1, 1,)), ("L_Tbeta", (1, 1,)), ("N_Tbeta", (1, 1,)), ),
+        "outputs": (("d", (42,)), ),
+        "names": {
+            "d": ('X_u', 'X_alpha', 'X_alphadot', 'X_q', 'X_de', 'Z_u', 'Z_alpha', 'Z_alphadot', 'Z_q', 'Z_de', 'M_u', 'M_alpha', 'M_alphadot', 'M_q', 'M_de', 'Y_beta', 'Y_betadot', 'Y_p', 'Y_r', 'Y_da', 'Y_dr', 'L_beta', 'L_betadot', 'L_p', 'L_r', 'L_da', 'L_dr', 'N_beta', 'N_betadot', 'N_p', 'N_r', 'N_da', 'N_dr', 'X_Tu', 'X_dT', 'Z_Tu', 'Z_dT', 'M_Tu', 'M_Talpha', 'M_dT', 'L_Tbeta', 'N_Tbeta'),
+        },
     },
 }
 
@@ -149,52 +153,12 @@ def _block(a, lo, hi):
     return np.ascontiguousarray(a[lo:hi].T)
 
 
-def _dimensional_derivatives_kernel(p, X_u, X_alpha, X_alphadot, X_q, X_de, Z_u, Z_alpha, Z_alphadot, Z_q, Z_de, M_u, M_alpha, M_alphadot, M_q, M_de, Y_beta, Y_betadot, Y_p, Y_r, Y_da, Y_dr, L_beta, L_betadot, L_p, L_r, L_da, L_dr, N_beta, N_betadot, N_p, N_r, N_da, N_dr, X_Tu, X_dT, Z_Tu, Z_dT, M_Tu, M_Talpha, M_dT, L_Tbeta, N_Tbeta):
+def _dimensional_derivatives_kernel(p, d):
     # 100 operations (sympy.count_ops after CSE), 26 temporaries
     # Arguments: slots of one point (shape (len,)) or of a block (shape (len, n)).
     # Outputs: flat views, (size,) or (n, size), written through their transpose.
     p_0, p_1, p_2, p_3, p_4, p_5, p_6, p_7, p_8, p_9, p_10, p_11, p_12, p_13, p_14, p_15, p_16, p_17, p_18, p_19, p_20, p_21, p_22, p_23, p_24, p_25, p_26, p_27, p_28, p_29, p_30, p_31, p_32, p_33, p_34, p_35, p_36, p_37, p_38, p_39, p_40, p_41, p_42, p_43, p_44, p_45, p_46, p_47, p_48, p_49, p_50, p_51, p_52, p_53, p_54 = p
-    X_u = X_u.T
-    X_alpha = X_alpha.T
-    X_alphadot = X_alphadot.T
-    X_q = X_q.T
-    X_de = X_de.T
-    Z_u = Z_u.T
-    Z_alpha = Z_alpha.T
-    Z_alphadot = Z_alphadot.T
-    Z_q = Z_q.T
-    Z_de = Z_de.T
-    M_u = M_u.T
-    M_alpha = M_alpha.T
-    M_alphadot = M_alphadot.T
-    M_q = M_q.T
-    M_de = M_de.T
-    Y_beta = Y_beta.T
-    Y_betadot = Y_betadot.T
-    Y_p = Y_p.T
-    Y_r = Y_r.T
-    Y_da = Y_da.T
-    Y_dr = Y_dr.T
-    L_beta = L_beta.T
-    L_betadot = L_betadot.T
-    L_p = L_p.T
-    L_r = L_r.T
-    L_da = L_da.T
-    L_dr = L_dr.T
-    N_beta = N_beta.T
-    N_betadot = N_betadot.T
-    N_p = N_p.T
-    N_r = N_r.T
-    N_da = N_da.T
-    N_dr = N_dr.T
-    X_Tu = X_Tu.T
-    X_dT = X_dT.T
-    Z_Tu = Z_Tu.T
-    Z_dT = Z_dT.T
-    M_Tu = M_Tu.T
-    M_Talpha = M_Talpha.T
-    L_Tbeta = L_Tbeta.T
-    N_Tbeta = N_Tbeta.T
+    d = d.T
     t0 = (1.0/p_45)
     t1 = p_49*p_52
     t2 = (0.5)*t1
@@ -233,47 +197,47 @@ def _dimensional_derivatives_kernel(p, X_u, X_alpha, X_alphadot, X_q, X_de, Z_u,
     del t19
     t25 = t21*t23
     del t21, t23
-    X_u[0] = -t4*(2*p_1 + p_8)
-    X_alpha[0] = -t6*(p_9 - p_0)
-    X_alphadot[0] = -p_10*t10
-    X_q[0] = -p_11*t10
-    X_de[0] = -p_12*t6
-    Z_u[0] = -t4*(2*p_0 + p_3)
-    Z_alpha[0] = -t6*(p_1 + p_4)
-    Z_alphadot[0] = -p_5*t10
-    Z_q[0] = -p_6*t10
-    Z_de[0] = -p_7*t6
-    M_u[0] = t13*(2*p_2 + p_13)
-    M_alpha[0] = p_14*t14
-    M_alphadot[0] = p_15*t16
-    M_q[0] = p_16*t16
-    M_de[0] = p_17*t14
-    Y_beta[0] = p_18*t6
-    Y_betadot[0] = p_19*t17
-    Y_p[0] = p_20*t17
-    Y_r[0] = p_21*t17
-    Y_da[0] = p_22*t6
-    Y_dr[0] = p_23*t6
-    L_beta[0] = p_24*t20
-    L_betadot[0] = p_25*t22
-    L_p[0] = p_26*t22
-    L_r[0] = p_27*t22
-    L_da[0] = p_28*t20
-    L_dr[0] = p_29*t20
-    N_beta[0] = p_30*t24
-    N_betadot[0] = p_31*t25
-    N_p[0] = p_32*t25
-    N_r[0] = p_33*t25
-    N_da[0] = p_34*t24
-    N_dr[0] = p_35*t24
-    X_Tu[0] = t4*(2*p_36 + p_37)
-    X_dT[0] = t0*np.cos(p_54)
-    Z_Tu[0] = t4*(2*p_38 + p_39)
-    Z_dT[0] = -t0*np.sin(p_54)
-    M_Tu[0] = t13*(2*p_40 + p_41)
-    M_Talpha[0] = p_42*t14
-    L_Tbeta[0] = p_43*t20
-    N_Tbeta[0] = p_44*t24
+    d[0] = -t4*(2*p_1 + p_8)
+    d[1] = -t6*(p_9 - p_0)
+    d[2] = -p_10*t10
+    d[3] = -p_11*t10
+    d[4] = -p_12*t6
+    d[5] = -t4*(2*p_0 + p_3)
+    d[6] = -t6*(p_1 + p_4)
+    d[7] = -p_5*t10
+    d[8] = -p_6*t10
+    d[9] = -p_7*t6
+    d[10] = t13*(2*p_2 + p_13)
+    d[11] = p_14*t14
+    d[12] = p_15*t16
+    d[13] = p_16*t16
+    d[14] = p_17*t14
+    d[15] = p_18*t6
+    d[16] = p_19*t17
+    d[17] = p_20*t17
+    d[18] = p_21*t17
+    d[19] = p_22*t6
+    d[20] = p_23*t6
+    d[21] = p_24*t20
+    d[22] = p_25*t22
+    d[23] = p_26*t22
+    d[24] = p_27*t22
+    d[25] = p_28*t20
+    d[26] = p_29*t20
+    d[27] = p_30*t24
+    d[28] = p_31*t25
+    d[29] = p_32*t25
+    d[30] = p_33*t25
+    d[31] = p_34*t24
+    d[32] = p_35*t24
+    d[33] = t4*(2*p_36 + p_37)
+    d[34] = t0*np.cos(p_54)
+    d[35] = t4*(2*p_38 + p_39)
+    d[36] = -t0*np.sin(p_54)
+    d[37] = t13*(2*p_40 + p_41)
+    d[38] = p_42*t14
+    d[40] = p_43*t20
+    d[41] = p_44*t24
 
 
 def dimensional_derivatives(p):
@@ -292,90 +256,12 @@ def dimensional_derivatives(p):
 
     Returns
     -------
-    X_u : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter X_u
-    X_alpha : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter X_alpha
-    X_alphadot : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter X_alphadot
-    X_q : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter X_q
-    X_de : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter X_de
-    Z_u : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Z_u
-    Z_alpha : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Z_alpha
-    Z_alphadot : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Z_alphadot
-    Z_q : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Z_q
-    Z_de : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Z_de
-    M_u : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter M_u
-    M_alpha : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter M_alpha
-    M_alphadot : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter M_alphadot
-    M_q : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter M_q
-    M_de : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter M_de
-    Y_beta : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Y_beta
-    Y_betadot : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Y_betadot
-    Y_p : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Y_p
-    Y_r : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Y_r
-    Y_da : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Y_da
-    Y_dr : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Y_dr
-    L_beta : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter L_beta
-    L_betadot : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter L_betadot
-    L_p : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter L_p
-    L_r : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter L_r
-    L_da : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter L_da
-    L_dr : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter L_dr
-    N_beta : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter N_beta
-    N_betadot : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter N_betadot
-    N_p : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter N_p
-    N_r : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter N_r
-    N_da : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter N_da
-    N_dr : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter N_dr
-    X_Tu : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter X_Tu
-    X_dT : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter X_dT
-    Z_Tu : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Z_Tu
-    Z_dT : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter Z_dT
-    M_Tu : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter M_Tu
-    M_Talpha : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter M_Talpha
-    M_dT : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter M_dT
-    L_Tbeta : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter L_Tbeta
-    N_Tbeta : ndarray, shape (1, 1) or (N, 1, 1)
-        dimensional parameter N_Tbeta
+    d : ndarray, shape (42,) or (N, 42)
+        the dimensional parameters, in the order of SIGNATURES["dimensional_derivatives"]["names"]["d"]
+        Entries: X_u, X_alpha, X_alphadot, X_q, X_de, Z_u, Z_alpha, Z_alphadot, Z_q, Z_de, M_u,
+        M_alpha, M_alphadot, M_q, M_de, Y_beta, Y_betadot, Y_p, Y_r, Y_da, Y_dr, L_beta,
+        L_betadot, L_p, L_r, L_da, L_dr, N_beta, N_betadot, N_p, N_r, N_da, N_dr, X_Tu,
+        X_dT, Z_Tu, Z_dT, M_Tu, M_Talpha, M_dT, L_Tbeta, N_Tbeta.
 
     Raises
     ------
@@ -389,96 +275,14 @@ def dimensional_derivatives(p):
     p = _argument(p, "p", 55)
     batch = _batch({ "p": p })
     dtype = _dtype(p)
-    X_u = np.empty(batch + (1, 1,), dtype=dtype)
-    X_alpha = np.empty(batch + (1, 1,), dtype=dtype)
-    X_alphadot = np.empty(batch + (1, 1,), dtype=dtype)
-    X_q = np.empty(batch + (1, 1,), dtype=dtype)
-    X_de = np.empty(batch + (1, 1,), dtype=dtype)
-    Z_u = np.empty(batch + (1, 1,), dtype=dtype)
-    Z_alpha = np.empty(batch + (1, 1,), dtype=dtype)
-    Z_alphadot = np.empty(batch + (1, 1,), dtype=dtype)
-    Z_q = np.empty(batch + (1, 1,), dtype=dtype)
-    Z_de = np.empty(batch + (1, 1,), dtype=dtype)
-    M_u = np.empty(batch + (1, 1,), dtype=dtype)
-    M_alpha = np.empty(batch + (1, 1,), dtype=dtype)
-    M_alphadot = np.empty(batch + (1, 1,), dtype=dtype)
-    M_q = np.empty(batch + (1, 1,), dtype=dtype)
-    M_de = np.empty(batch + (1, 1,), dtype=dtype)
-    Y_beta = np.empty(batch + (1, 1,), dtype=dtype)
-    Y_betadot = np.empty(batch + (1, 1,), dtype=dtype)
-    Y_p = np.empty(batch + (1, 1,), dtype=dtype)
-    Y_r = np.empty(batch + (1, 1,), dtype=dtype)
-    Y_da = np.empty(batch + (1, 1,), dtype=dtype)
-    Y_dr = np.empty(batch + (1, 1,), dtype=dtype)
-    L_beta = np.empty(batch + (1, 1,), dtype=dtype)
-    L_betadot = np.empty(batch + (1, 1,), dtype=dtype)
-    L_p = np.empty(batch + (1, 1,), dtype=dtype)
-    L_r = np.empty(batch + (1, 1,), dtype=dtype)
-    L_da = np.empty(batch + (1, 1,), dtype=dtype)
-    L_dr = np.empty(batch + (1, 1,), dtype=dtype)
-    N_beta = np.empty(batch + (1, 1,), dtype=dtype)
-    N_betadot = np.empty(batch + (1, 1,), dtype=dtype)
-    N_p = np.empty(batch + (1, 1,), dtype=dtype)
-    N_r = np.empty(batch + (1, 1,), dtype=dtype)
-    N_da = np.empty(batch + (1, 1,), dtype=dtype)
-    N_dr = np.empty(batch + (1, 1,), dtype=dtype)
-    X_Tu = np.empty(batch + (1, 1,), dtype=dtype)
-    X_dT = np.empty(batch + (1, 1,), dtype=dtype)
-    Z_Tu = np.empty(batch + (1, 1,), dtype=dtype)
-    Z_dT = np.empty(batch + (1, 1,), dtype=dtype)
-    M_Tu = np.empty(batch + (1, 1,), dtype=dtype)
-    M_Talpha = np.empty(batch + (1, 1,), dtype=dtype)
-    M_dT = np.zeros(batch + (1, 1,), dtype=dtype)
-    L_Tbeta = np.empty(batch + (1, 1,), dtype=dtype)
-    N_Tbeta = np.empty(batch + (1, 1,), dtype=dtype)
+    d = np.zeros(batch + (42,), dtype=dtype)
     if not batch:
-        _dimensional_derivatives_kernel(p, X_u.reshape(1), X_alpha.reshape(1), X_alphadot.reshape(1), X_q.reshape(1), X_de.reshape(1), Z_u.reshape(1), Z_alpha.reshape(1), Z_alphadot.reshape(1), Z_q.reshape(1), Z_de.reshape(1), M_u.reshape(1), M_alpha.reshape(1), M_alphadot.reshape(1), M_q.reshape(1), M_de.reshape(1), Y_beta.reshape(1), Y_betadot.reshape(1), Y_p.reshape(1), Y_r.reshape(1), Y_da.reshape(1), Y_dr.reshape(1), L_beta.reshape(1), L_betadot.reshape(1), L_p.reshape(1), L_r.reshape(1), L_da.reshape(1), L_dr.reshape(1), N_beta.reshape(1), N_betadot.reshape(1), N_p.reshape(1), N_r.reshape(1), N_da.reshape(1), N_dr.reshape(1), X_Tu.reshape(1), X_dT.reshape(1), Z_Tu.reshape(1), Z_dT.reshape(1), M_Tu.reshape(1), M_Talpha.reshape(1), M_dT.reshape(1), L_Tbeta.reshape(1), N_Tbeta.reshape(1))
+        _dimensional_derivatives_kernel(p, d.reshape(42))
     else:
         for lo in range(0, batch[0], BLOCK):
             hi = min(lo + BLOCK, batch[0])
             _dimensional_derivatives_kernel(
                 _block(p, lo, hi),
-                X_u.reshape(-1, 1)[lo:hi],
-                X_alpha.reshape(-1, 1)[lo:hi],
-                X_alphadot.reshape(-1, 1)[lo:hi],
-                X_q.reshape(-1, 1)[lo:hi],
-                X_de.reshape(-1, 1)[lo:hi],
-                Z_u.reshape(-1, 1)[lo:hi],
-                Z_alpha.reshape(-1, 1)[lo:hi],
-                Z_alphadot.reshape(-1, 1)[lo:hi],
-                Z_q.reshape(-1, 1)[lo:hi],
-                Z_de.reshape(-1, 1)[lo:hi],
-                M_u.reshape(-1, 1)[lo:hi],
-                M_alpha.reshape(-1, 1)[lo:hi],
-                M_alphadot.reshape(-1, 1)[lo:hi],
-                M_q.reshape(-1, 1)[lo:hi],
-                M_de.reshape(-1, 1)[lo:hi],
-                Y_beta.reshape(-1, 1)[lo:hi],
-                Y_betadot.reshape(-1, 1)[lo:hi],
-                Y_p.reshape(-1, 1)[lo:hi],
-                Y_r.reshape(-1, 1)[lo:hi],
-                Y_da.reshape(-1, 1)[lo:hi],
-                Y_dr.reshape(-1, 1)[lo:hi],
-                L_beta.reshape(-1, 1)[lo:hi],
-                L_betadot.reshape(-1, 1)[lo:hi],
-                L_p.reshape(-1, 1)[lo:hi],
-                L_r.reshape(-1, 1)[lo:hi],
-                L_da.reshape(-1, 1)[lo:hi],
-                L_dr.reshape(-1, 1)[lo:hi],
-                N_beta.reshape(-1, 1)[lo:hi],
-                N_betadot.reshape(-1, 1)[lo:hi],
-                N_p.reshape(-1, 1)[lo:hi],
-                N_r.reshape(-1, 1)[lo:hi],
-                N_da.reshape(-1, 1)[lo:hi],
-                N_dr.reshape(-1, 1)[lo:hi],
-                X_Tu.reshape(-1, 1)[lo:hi],
-                X_dT.reshape(-1, 1)[lo:hi],
-                Z_Tu.reshape(-1, 1)[lo:hi],
-                Z_dT.reshape(-1, 1)[lo:hi],
-                M_Tu.reshape(-1, 1)[lo:hi],
-                M_Talpha.reshape(-1, 1)[lo:hi],
-                M_dT.reshape(-1, 1)[lo:hi],
-                L_Tbeta.reshape(-1, 1)[lo:hi],
-                N_Tbeta.reshape(-1, 1)[lo:hi],
+                d.reshape(-1, 42)[lo:hi],
             )
-    return X_u, X_alpha, X_alphadot, X_q, X_de, Z_u, Z_alpha, Z_alphadot, Z_q, Z_de, M_u, M_alpha, M_alphadot, M_q, M_de, Y_beta, Y_betadot, Y_p, Y_r, Y_da, Y_dr, L_beta, L_betadot, L_p, L_r, L_da, L_dr, N_beta, N_betadot, N_p, N_r, N_da, N_dr, X_Tu, X_dT, Z_Tu, Z_dT, M_Tu, M_Talpha, M_dT, L_Tbeta, N_Tbeta
+    return d

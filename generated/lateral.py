@@ -61,15 +61,18 @@ INPUTS = ('delta_a', 'delta_r')
 #: Parameter names in the order of ``p``.
 PARAMETERS = ('Cy_beta', 'Cy_betadot', 'Cy_p', 'Cy_r', 'Cy_da', 'Cy_dr', 'Cl_beta', 'Cl_betadot', 'Cl_p', 'Cl_r', 'Cl_da', 'Cl_dr', 'Cn_beta', 'Cn_betadot', 'Cn_p', 'Cn_r', 'Cn_da', 'Cn_dr', 'ClT_beta', 'CnT_beta', 'm', 'g', 'Ixx', 'Izz', 'Ixz', 'S', 'b', 'rho', 'V', 'alpha', 'gamma')
 
-#: Function name -> argument (name, length) pairs and output (name, shape) pairs, in order.
+#: Function name -> argument (name, length) pairs and output (name, shape) pairs, in order;
+#: "names": output name -> the names of its entries (row-major), for outputs that have them.
 SIGNATURES = {
     "state_matrices": {
         "args": (("p", 31), ),
         "outputs": (("A", (4, 4,)), ("B", (4, 2,)), ),
+        "names": {},
     },
     "transfer_function_coefficients": {
         "args": (("p", 31), ),
         "outputs": (("num_beta_delta_a", (4,)), ("den_beta_delta_a", (5,)), ("num_p_delta_a", (4,)), ("den_p_delta_a", (5,)), ("num_r_delta_a", (4,)), ("den_r_delta_a", (5,)), ("num_phi_delta_a", (4,)), ("den_phi_delta_a", (5,)), ("num_beta_delta_r", (4,)), ("den_beta_delta_r", (5,)), ("num_p_delta_r", (4,)), ("den_p_delta_r", (5,)), ("num_r_delta_r", (4,)), ("den_r_delta_r", (5,)), ("num_phi_delta_r", (4,)), ("den_phi_delta_r", (5,)), ),
+        "names": {},
     },
 }
 

@@ -64,15 +64,18 @@ INPUTS = ('delta_e',)
 #: Parameter names in the order of ``p``.
 PARAMETERS = ('CL', 'CD', 'Cm', 'CL_u', 'CL_alpha', 'CL_alphadot', 'CL_q', 'CL_de', 'CD_u', 'CD_alpha', 'CD_alphadot', 'CD_q', 'CD_de', 'Cm_u', 'Cm_alpha', 'Cm_alphadot', 'Cm_q', 'Cm_de', 'CTx', 'CTx_u', 'CTz', 'CTz_u', 'CmT', 'CmT_u', 'CmT_alpha', 'm', 'g', 'Iyy', 'S', 'cbar', 'rho', 'V', 'alpha', 'gamma')
 
-#: Function name -> argument (name, length) pairs and output (name, shape) pairs, in order.
+#: Function name -> argument (name, length) pairs and output (name, shape) pairs, in order;
+#: "names": output name -> the names of its entries (row-major), for outputs that have them.
 SIGNATURES = {
     "state_matrices": {
         "args": (("p", 34), ),
         "outputs": (("A", (4, 4,)), ("B", (4, 1,)), ),
+        "names": {},
     },
     "transfer_function_coefficients": {
         "args": (("p", 34), ),
         "outputs": (("num_u_delta_e", (4,)), ("den_u_delta_e", (5,)), ("num_alpha_delta_e", (4,)), ("den_alpha_delta_e", (5,)), ("num_q_delta_e", (4,)), ("den_q_delta_e", (5,)), ("num_theta_delta_e", (4,)), ("den_theta_delta_e", (5,)), ),
+        "names": {},
     },
 }
 

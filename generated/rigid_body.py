@@ -105,15 +105,18 @@ INPUTS = ('delta_e', 'delta_a', 'delta_r', 'thrust')
 #: Parameter names in the order of ``p``.
 PARAMETERS = ('CL', 'CD', 'Cm', 'CL_u', 'CL_alpha', 'CL_alphadot', 'CL_q', 'CL_de', 'CD_u', 'CD_alpha', 'CD_alphadot', 'CD_q', 'CD_de', 'Cm_u', 'Cm_alpha', 'Cm_alphadot', 'Cm_q', 'Cm_de', 'Cy_beta', 'Cy_betadot', 'Cy_p', 'Cy_r', 'Cy_da', 'Cy_dr', 'Cl_beta', 'Cl_betadot', 'Cl_p', 'Cl_r', 'Cl_da', 'Cl_dr', 'Cn_beta', 'Cn_betadot', 'Cn_p', 'Cn_r', 'Cn_da', 'Cn_dr', 'CTx', 'CTx_u', 'CTz', 'CTz_u', 'CmT', 'CmT_u', 'CmT_alpha', 'ClT_beta', 'CnT_beta', 'm', 'g', 'Ixx', 'Iyy', 'Izz', 'Ixz', 'S', 'b', 'cbar', 'rho', 'V', 'alpha', 'gamma')
 
-#: Function name -> argument (name, length) pairs and output (name, shape) pairs, in order.
+#: Function name -> argument (name, length) pairs and output (name, shape) pairs, in order;
+#: "names": output name -> the names of its entries (row-major), for outputs that have them.
 SIGNATURES = {
     "state_derivative": {
         "args": (("x", 12), ("u", 4), ("p", 58), ),
         "outputs": (("f", (12,)), ),
+        "names": {},
     },
     "jacobians": {
         "args": (("x", 12), ("u", 4), ("p", 58), ),
         "outputs": (("f", (12,)), ("dfdx", (12, 12,)), ("dfdu", (12, 4,)), ),
+        "names": {},
     },
 }
 

@@ -205,14 +205,15 @@ def test_checked_in_generated_modules_agree_with_the_symbolic_models(b747, b747_
 
 def test_generated_dimensional_derivatives_are_used_when_present(monkeypatch, b747,
                                                                  b747_symbolic):
-    """A stand-in for generated.dimensional_derivatives (one (1, 1) output per parameter,
+    """A stand-in for generated.dimensional_derivatives (one vector output, its entries
     named in SIGNATURES) doubling every value: the analysis must report the doubled values."""
     names, params, f = an._derivative_evaluator()
     mod = types.ModuleType("generated.dimensional_derivatives")
     mod.PARAMETERS = params
     mod.SIGNATURES = {"dimensional_derivatives": {
-        "args": (("p", len(params)),), "outputs": tuple((n, (1, 1)) for n in names)}}
-    mod.dimensional_derivatives = lambda p: tuple(np.array([[2.0 * v]]) for v in f(*p))
+        "args": (("p", len(params)),), "outputs": (("d", (len(names),)),),
+        "names": {"d": tuple(names)}}}
+    mod.dimensional_derivatives = lambda p: 2.0 * np.array([float(v) for v in f(*p)])
     monkeypatch.setitem(sys.modules, "generated.dimensional_derivatives", mod)
     d = an.dimensional_derivative_values(b747)
     ref = b747_symbolic.longitudinal.dimensional_derivatives

@@ -605,11 +605,18 @@ def test_output_in_a_symbol_of_no_argument_is_rejected():
         (lambda a: Argument("for", (a,), ("a",), ("1",)), "reserved"),
         (lambda a: Output("t3", sympy.Matrix([a])), "reserved"),
         (lambda a: Output("f", sympy.Matrix([[a, a]]), vector=True), "one-column"),
+        (lambda a: Output("d", sympy.Matrix([a, a]), names=("X_u",)),
+         "1 entry names for 2 entries"),
+        (lambda a: Output("d", sympy.Matrix([a, a]), names=("X_u", "X_u")), "repeat"),
+        (lambda a: Output("d", sympy.Matrix([a, a]), names=("X_u", "M q")),
+         "entry name 'M q' is not an identifier"),
         (lambda a: ModelSpec("m", "", (Argument("p", (a,), ("a",), ("1",)),),
                              (Function("g", ("x",), (Output("y", sympy.Matrix([a])),)),)),
          "does not define"),
     ],
-    ids=["names-length", "keyword-argument", "temporary-name", "vector-row", "unknown-arg"],
+    ids=["names-length", "keyword-argument", "temporary-name", "vector-row",
+         "entry-names-length", "entry-names-repeat", "entry-name-not-identifier",
+         "unknown-arg"],
 )
 def test_bad_specifications_raise_naming_the_field(build, match):
     with pytest.raises(SpecError, match=match):

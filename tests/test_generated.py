@@ -189,3 +189,32 @@ def test_generated_nonlinear_model_equals_derived_equations(rng):
         want = ref(x, u, p[order])
         np.testing.assert_allclose(rb.state_derivative(x, u, p), want, rtol=1e-11,
                                    atol=1e-11 * np.abs(want).max())  # fmt: skip
+
+
+def test_dimensional_derivatives_module_names_every_entry_of_its_vector(rng):
+    """generated.dimensional_derivatives returns one vector whose entries are named, in the
+    derivation's order, in SIGNATURES and in the C header's slot macros; its values equal
+    the SymPy expressions, for one point and for a batch."""
+    import sympy
+
+    import generated.dimensional_derivatives as dd
+    from derive.codegen.binding import _generated_dir
+    from derive.linearize import dimensional_derivatives
+
+    exprs = dimensional_derivatives()
+    names = dd.SIGNATURES["dimensional_derivatives"]["names"]["d"]
+    assert names == tuple(exprs)
+    assert dd.SIGNATURES["dimensional_derivatives"]["outputs"] == (("d", (len(names),)),)
+    header = (_generated_dir() / "c" / "dimensional_derivatives.h").read_text()
+    for k in (0, names.index("M_q"), len(names) - 1):
+        assert (f"#define DIMENSIONAL_DERIVATIVES_DIMENSIONAL_DERIVATIVES_D_{names[k]} {k}\n"
+                in header)
+    p = rng.uniform(0.5, 1.5, (3, len(dd.PARAMETERS)))
+    d = dd.dimensional_derivatives(p)
+    assert d.shape == (3, len(names))
+    syms = [symbol(n) for n in dd.PARAMETERS]
+    for i in (0, 2):
+        sub = dict(zip(syms, p[i], strict=True))
+        want = [float(sympy.sympify(exprs[n]).xreplace(sub)) for n in names]
+        np.testing.assert_allclose(d[i], want, rtol=1e-12)
+        np.testing.assert_array_equal(dd.dimensional_derivatives(p[i]), d[i])

@@ -164,6 +164,7 @@ def _function_context(spec: ModelSpec, fn: Function, cse: bool) -> dict:
             "size": rows * cols,
             "shape": o.shape,
             "shape_text": ", ".join(map(str, o.shape)),
+            "names": list(o.names),
             "entries": entries,
             "any_zero": any(en["zero"] for en in entries),
             "all_zero": all(en["zero"] for en in entries),

@@ -122,12 +122,20 @@ class Output:
     (2,)
     >>> Output("B", sympy.Matrix([1, 2])).shape
     (2, 1)
+
+    ``names`` gives every entry (row-major) a public name; the generated modules list them
+    (``SIGNATURES[function]["names"]``, C slot macros ``<MODEL>_<FUNCTION>_<OUTPUT>_<name>``),
+    so many scalar results can be one output array, one memory stream in a batch:
+
+    >>> Output("d", sympy.Matrix([1, 2]), names=("X_u", "M_q")).names
+    ('X_u', 'M_q')
     """
 
     name: str
     expr: sympy.Matrix
     doc: str = ""
     vector: bool | None = None
+    names: tuple = ()
 
     def __post_init__(self):
         _check_identifier("output", self.name)
@@ -145,6 +153,21 @@ class Output:
                 f"output {self.name!r}: vector=True needs a one-column matrix, found shape "
                 f"{self.expr.shape}; pass vector=False or a column"
             )
+        names = tuple(self.names)
+        object.__setattr__(self, "names", names)
+        if names:
+            size = self.expr.shape[0] * cols
+            if len(names) != size:
+                raise SpecError(
+                    f"output {self.name!r}: {len(names)} entry names for {size} entries "
+                    f"(shape {self.expr.shape}); give one name per entry, row-major, or none"
+                )
+            for n in names:
+                _check_identifier(f"output {self.name!r} entry", n)
+            dup = sorted({n for n in names if names.count(n) > 1})
+            if dup:
+                raise SpecError(f"output {self.name!r}: entry names {dup} repeat; make them "
+                                "unique")
 
     @property
     def shape(self) -> tuple:

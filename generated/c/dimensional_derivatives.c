@@ -36,7 +36,7 @@ static void prefetch_write(double *a, size_t count)
 }
 
 // 100 operations (sympy.count_ops after CSE), 26 temporaries
-static void dimensional_derivatives_point(const double *restrict p, double *restrict X_u, double *restrict X_alpha, double *restrict X_alphadot, double *restrict X_q, double *restrict X_de, double *restrict Z_u, double *restrict Z_alpha, double *restrict Z_alphadot, double *restrict Z_q, double *restrict Z_de, double *restrict M_u, double *restrict M_alpha, double *restrict M_alphadot, double *restrict M_q, double *restrict M_de, double *restrict Y_beta, double *restrict Y_betadot, double *restrict Y_p, double *restrict Y_r, double *restrict Y_da, double *restrict Y_dr, double *restrict L_beta, double *restrict L_betadot, double *restrict L_p, double *restrict L_r, double *restrict L_da, double *restrict L_dr, double *restrict N_beta, double *restrict N_betadot, double *restrict N_p, double *restrict N_r, double *restrict N_da, double *restrict N_dr, double *restrict X_Tu, double *restrict X_dT, double *restrict Z_Tu, double *restrict Z_dT, double *restrict M_Tu, double *restrict M_Talpha, double *restrict M_dT, double *restrict L_Tbeta, double *restrict N_Tbeta)
+static void dimensional_derivatives_point(const double *restrict p, double *restrict d)
 {
     const double t0 = (1.0/p[45]);
     const double t1 = p[49]*p[52];
@@ -64,105 +64,64 @@ static void dimensional_derivatives_point(const double *restrict p, double *rest
     const double t23 = (1.0/p[48]);
     const double t24 = t19*t23;
     const double t25 = t21*t23;
-    X_u[0] = -t4*(2.0*p[1] + p[8]);
-    X_alpha[0] = -t6*(p[9] - p[0]);
-    X_alphadot[0] = -p[10]*t10;
-    X_q[0] = -p[11]*t10;
-    X_de[0] = -p[12]*t6;
-    Z_u[0] = -t4*(2.0*p[0] + p[3]);
-    Z_alpha[0] = -t6*(p[1] + p[4]);
-    Z_alphadot[0] = -p[5]*t10;
-    Z_q[0] = -p[6]*t10;
-    Z_de[0] = -p[7]*t6;
-    M_u[0] = t13*(2.0*p[2] + p[13]);
-    M_alpha[0] = p[14]*t14;
-    M_alphadot[0] = p[15]*t16;
-    M_q[0] = p[16]*t16;
-    M_de[0] = p[17]*t14;
-    Y_beta[0] = p[18]*t6;
-    Y_betadot[0] = p[19]*t17;
-    Y_p[0] = p[20]*t17;
-    Y_r[0] = p[21]*t17;
-    Y_da[0] = p[22]*t6;
-    Y_dr[0] = p[23]*t6;
-    L_beta[0] = p[24]*t20;
-    L_betadot[0] = p[25]*t22;
-    L_p[0] = p[26]*t22;
-    L_r[0] = p[27]*t22;
-    L_da[0] = p[28]*t20;
-    L_dr[0] = p[29]*t20;
-    N_beta[0] = p[30]*t24;
-    N_betadot[0] = p[31]*t25;
-    N_p[0] = p[32]*t25;
-    N_r[0] = p[33]*t25;
-    N_da[0] = p[34]*t24;
-    N_dr[0] = p[35]*t24;
-    X_Tu[0] = t4*(2.0*p[36] + p[37]);
-    X_dT[0] = t0*cos(p[54]);
-    Z_Tu[0] = t4*(2.0*p[38] + p[39]);
-    Z_dT[0] = -t0*sin(p[54]);
-    M_Tu[0] = t13*(2.0*p[40] + p[41]);
-    M_Talpha[0] = p[42]*t14;
-    M_dT[0] = 0.0;
-    L_Tbeta[0] = p[43]*t20;
-    N_Tbeta[0] = p[44]*t24;
+    d[0] = -t4*(2.0*p[1] + p[8]);
+    d[1] = -t6*(p[9] - p[0]);
+    d[2] = -p[10]*t10;
+    d[3] = -p[11]*t10;
+    d[4] = -p[12]*t6;
+    d[5] = -t4*(2.0*p[0] + p[3]);
+    d[6] = -t6*(p[1] + p[4]);
+    d[7] = -p[5]*t10;
+    d[8] = -p[6]*t10;
+    d[9] = -p[7]*t6;
+    d[10] = t13*(2.0*p[2] + p[13]);
+    d[11] = p[14]*t14;
+    d[12] = p[15]*t16;
+    d[13] = p[16]*t16;
+    d[14] = p[17]*t14;
+    d[15] = p[18]*t6;
+    d[16] = p[19]*t17;
+    d[17] = p[20]*t17;
+    d[18] = p[21]*t17;
+    d[19] = p[22]*t6;
+    d[20] = p[23]*t6;
+    d[21] = p[24]*t20;
+    d[22] = p[25]*t22;
+    d[23] = p[26]*t22;
+    d[24] = p[27]*t22;
+    d[25] = p[28]*t20;
+    d[26] = p[29]*t20;
+    d[27] = p[30]*t24;
+    d[28] = p[31]*t25;
+    d[29] = p[32]*t25;
+    d[30] = p[33]*t25;
+    d[31] = p[34]*t24;
+    d[32] = p[35]*t24;
+    d[33] = t4*(2.0*p[36] + p[37]);
+    d[34] = t0*cos(p[54]);
+    d[35] = t4*(2.0*p[38] + p[39]);
+    d[36] = -t0*sin(p[54]);
+    d[37] = t13*(2.0*p[40] + p[41]);
+    d[38] = p[42]*t14;
+    d[39] = 0.0;
+    d[40] = p[43]*t20;
+    d[41] = p[44]*t24;
 }
 
-void dimensional_derivatives_dimensional_derivatives(const double *p, double *X_u, double *X_alpha, double *X_alphadot, double *X_q, double *X_de, double *Z_u, double *Z_alpha, double *Z_alphadot, double *Z_q, double *Z_de, double *M_u, double *M_alpha, double *M_alphadot, double *M_q, double *M_de, double *Y_beta, double *Y_betadot, double *Y_p, double *Y_r, double *Y_da, double *Y_dr, double *L_beta, double *L_betadot, double *L_p, double *L_r, double *L_da, double *L_dr, double *N_beta, double *N_betadot, double *N_p, double *N_r, double *N_da, double *N_dr, double *X_Tu, double *X_dT, double *Z_Tu, double *Z_dT, double *M_Tu, double *M_Talpha, double *M_dT, double *L_Tbeta, double *N_Tbeta)
+void dimensional_derivatives_dimensional_derivatives(const double *p, double *d)
 {
-    dimensional_derivatives_point(p, X_u, X_alpha, X_alphadot, X_q, X_de, Z_u, Z_alpha, Z_alphadot, Z_q, Z_de, M_u, M_alpha, M_alphadot, M_q, M_de, Y_beta, Y_betadot, Y_p, Y_r, Y_da, Y_dr, L_beta, L_betadot, L_p, L_r, L_da, L_dr, N_beta, N_betadot, N_p, N_r, N_da, N_dr, X_Tu, X_dT, Z_Tu, Z_dT, M_Tu, M_Talpha, M_dT, L_Tbeta, N_Tbeta);
+    dimensional_derivatives_point(p, d);
 }
 
-void dimensional_derivatives_dimensional_derivatives_batch(size_t n, const double *p, double *X_u, double *X_alpha, double *X_alphadot, double *X_q, double *X_de, double *Z_u, double *Z_alpha, double *Z_alphadot, double *Z_q, double *Z_de, double *M_u, double *M_alpha, double *M_alphadot, double *M_q, double *M_de, double *Y_beta, double *Y_betadot, double *Y_p, double *Y_r, double *Y_da, double *Y_dr, double *L_beta, double *L_betadot, double *L_p, double *L_r, double *L_da, double *L_dr, double *N_beta, double *N_betadot, double *N_p, double *N_r, double *N_da, double *N_dr, double *X_Tu, double *X_dT, double *Z_Tu, double *Z_dT, double *M_Tu, double *M_Talpha, double *M_dT, double *L_Tbeta, double *N_Tbeta)
+void dimensional_derivatives_dimensional_derivatives_batch(size_t n, const double *p, double *d)
 {
     size_t i, j;
     for (i = 0; i < n; ++i) {
         j = i + PREFETCH_AHEAD;
         if (j < n) {
             prefetch_read(p + j*55, 55);
-            prefetch_write(X_u + j*1, 1);
-            prefetch_write(X_alpha + j*1, 1);
-            prefetch_write(X_alphadot + j*1, 1);
-            prefetch_write(X_q + j*1, 1);
-            prefetch_write(X_de + j*1, 1);
-            prefetch_write(Z_u + j*1, 1);
-            prefetch_write(Z_alpha + j*1, 1);
-            prefetch_write(Z_alphadot + j*1, 1);
-            prefetch_write(Z_q + j*1, 1);
-            prefetch_write(Z_de + j*1, 1);
-            prefetch_write(M_u + j*1, 1);
-            prefetch_write(M_alpha + j*1, 1);
-            prefetch_write(M_alphadot + j*1, 1);
-            prefetch_write(M_q + j*1, 1);
-            prefetch_write(M_de + j*1, 1);
-            prefetch_write(Y_beta + j*1, 1);
-            prefetch_write(Y_betadot + j*1, 1);
-            prefetch_write(Y_p + j*1, 1);
-            prefetch_write(Y_r + j*1, 1);
-            prefetch_write(Y_da + j*1, 1);
-            prefetch_write(Y_dr + j*1, 1);
-            prefetch_write(L_beta + j*1, 1);
-            prefetch_write(L_betadot + j*1, 1);
-            prefetch_write(L_p + j*1, 1);
-            prefetch_write(L_r + j*1, 1);
-            prefetch_write(L_da + j*1, 1);
-            prefetch_write(L_dr + j*1, 1);
-            prefetch_write(N_beta + j*1, 1);
-            prefetch_write(N_betadot + j*1, 1);
-            prefetch_write(N_p + j*1, 1);
-            prefetch_write(N_r + j*1, 1);
-            prefetch_write(N_da + j*1, 1);
-            prefetch_write(N_dr + j*1, 1);
-            prefetch_write(X_Tu + j*1, 1);
-            prefetch_write(X_dT + j*1, 1);
-            prefetch_write(Z_Tu + j*1, 1);
-            prefetch_write(Z_dT + j*1, 1);
-            prefetch_write(M_Tu + j*1, 1);
-            prefetch_write(M_Talpha + j*1, 1);
-            prefetch_write(M_dT + j*1, 1);
-            prefetch_write(L_Tbeta + j*1, 1);
-            prefetch_write(N_Tbeta + j*1, 1);
+            prefetch_write(d + j*42, 42);
         }
-        dimensional_derivatives_point(p + i*55, X_u + i*1, X_alpha + i*1, X_alphadot + i*1, X_q + i*1, X_de + i*1, Z_u + i*1, Z_alpha + i*1, Z_alphadot + i*1, Z_q + i*1, Z_de + i*1, M_u + i*1, M_alpha + i*1, M_alphadot + i*1, M_q + i*1, M_de + i*1, Y_beta + i*1, Y_betadot + i*1, Y_p + i*1, Y_r + i*1, Y_da + i*1, Y_dr + i*1, L_beta + i*1, L_betadot + i*1, L_p + i*1, L_r + i*1, L_da + i*1, L_dr + i*1, N_beta + i*1, N_betadot + i*1, N_p + i*1, N_r + i*1, N_da + i*1, N_dr + i*1, X_Tu + i*1, X_dT + i*1, Z_Tu + i*1, Z_dT + i*1, M_Tu + i*1, M_Talpha + i*1, M_dT + i*1, L_Tbeta + i*1, N_Tbeta + i*1);
+        dimensional_derivatives_point(p + i*55, d + i*42);
     }
 }
