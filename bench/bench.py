@@ -27,6 +27,7 @@ import argparse
 import importlib
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -279,6 +280,85 @@ def libm_costs(workdir, flags):
     return {k: max(v - t["empty"], 0.0) for k, v in t.items() if k not in ("empty", "sink")}
 
 
+CLOCK_DRIVER = r"""
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* a chain of dependent one-cycle integer adds: iterations per second = cycles per second */
+int main(void)
+{
+    double best = 1e30, t;
+    unsigned long x = 1;
+    long i, r, count = 200000000L;
+    for (r = 0; r < 5; ++r) {
+        t = now();
+        for (i = 0; i < count; ++i) {
+            __asm__ volatile("add $1, %0" : "+r"(x));
+        }
+        t = now() - t;
+        if (t < best) best = t;
+    }
+    printf("%.6e\n", (double)count / best);
+    return x == 0;
+}
+"""
+
+#: Scalar and vector floating-point arithmetic instructions (SSE2, AVX, FMA) counted in
+#: the disassembly of a point function.
+FP_INSTRUCTION = re.compile(
+    r"^v?(add|sub|mul|div|sqrt)[sp]d$|^vf(n)?m(add|sub)(132|213|231)[sp]d$")
+
+
+def clock_hz(workdir):
+    """Core clock measured with a dependent chain of integer adds (x86-64 only), or None."""
+    d = Path(workdir)
+    (d / "clock.c").write_text(CLOCK_DRIVER)
+    try:
+        subprocess.run([*compiler_command(), "-O2", str(d / "clock.c"), "-o", str(d / "clock")],
+                       check=True, capture_output=True, text=True)
+        out = subprocess.run([str(d / "clock")], check=True, capture_output=True, text=True)
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return float(out.stdout)
+
+
+def fp_instructions(spec, fn, files, workdir, flags):
+    """Floating-point arithmetic instructions in the compiled ``<fn>_point`` (objdump), or
+    None when the object cannot be disassembled."""
+    d = Path(workdir)
+    for rel, text in files.items():
+        if rel.startswith("c/"):
+            (d / rel[2:]).write_text(text)
+    obj = d / f"{spec.name}.o"
+    try:
+        # -fno-inline keeps the point function a symbol of its own (same instructions)
+        subprocess.run([*compiler_command(), "-std=c99", *flags, "-fno-inline", "-c",
+                        str(d / f"{spec.name}.c"), "-o", str(obj)],
+                       check=True, capture_output=True, text=True)
+        dis = subprocess.run(["objdump", "-d", "--no-show-raw-insn", str(obj)], check=True,
+                             capture_output=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    count, inside = 0, False
+    for line in dis.splitlines():
+        if line.endswith(">:"):
+            inside = line.endswith(f"<{fn.name}_point>:")
+        elif inside:
+            parts = line.split("\t")
+            if len(parts) > 1 and FP_INSTRUCTION.match(parts[1].split()[0] if parts[1].split()
+                                                        else ""):
+                count += 1
+    return count
+
+
 def c_timings(spec, fn, files, n, calls, workdir, flags=None):
     sig_in = [spec.argument(a).size for a in fn.args]
     sig_out = [o.size for o in fn.outputs]
@@ -369,6 +449,8 @@ def main(argv=None):
                 c = c_timings(spec, fn, files, args.n, args.calls, tmp)
                 c_native = c_timings(spec, fn, files, args.n, args.calls, tmp, NATIVE_FLAGS)
                 calls = libm_calls(fn)
+                fp = (fp_instructions(spec, fn, files, tmp, C_FLAGS),
+                      fp_instructions(spec, fn, files, tmp, NATIVE_FLAGS))
                 f_c = getattr(cmod, fn.name)
                 py_c = best(lambda f_c=f_c, one=one: f_c(*one), args.repeat, 20000)
                 py_c_batch = best(lambda f_c=f_c, big=big: f_c(*big), args.repeat)
@@ -376,7 +458,7 @@ def main(argv=None):
                 rows.append(dict(name=f"{spec.name}.{fn.name}", np_one=np_one,
                                  np_batch=np_batch, lam_one=lam_one, lam_batch=lam_batch,
                                  lam_stacked=lam_st,
-                                 c=c, c_native=c_native, calls=calls, py_c=py_c,
+                                 c=c, c_native=c_native, calls=calls, fp=fp, py_c=py_c,
                                  py_c_batch=py_c_batch, backend=cmod.BACKEND))
     print("## Generation\n")
     print(f"Building the specs: {fmt_time(t_specs)}\n")
@@ -413,6 +495,7 @@ def main(argv=None):
               f"{fmt_time(r['py_c'])} ({r['backend']}) | {per_point(r['py_c_batch'])} |")
     with tempfile.TemporaryDirectory() as tmp:
         costs = libm_costs(tmp, C_FLAGS)
+        hz = clock_hz(tmp)
     print("\n## Floors: the C math library calls and the memory traffic of a batch\n")
     print("Per call on this machine: " + ", ".join(
         f"{k} {fmt_time(v)}" for k, v in sorted(costs.items())) + ".\n")
@@ -422,6 +505,7 @@ def main(argv=None):
           + "` | C batch / point, native | batch / copy, native | in + 2 out bytes / copy "
           "bytes |")
     print("|---|---|---|---|---|---|---|---|")
+    floor_rows = []
     for r in rows:
         c, cn = r["c"], r["c_native"]
         t_libm = sum(costs.get(k, 0.0) * v for k, v in r["calls"].items())
@@ -430,6 +514,24 @@ def main(argv=None):
         print(f"| {r['name']} | {calls} | {fmt_time(t_libm)} | {fmt_time(c['single'])} | "
               f"{fmt_time(cn['single'])} | {per_point(cn['batch'])} | "
               f"{cn['batch'] / cn['copy']:.2f} | {traffic:.2f} |")
+        floor_rows.append((r["name"], r["fp"], t_libm, c["single"], c["copy"] / args.n))
+    clock = f"{hz / 1e9:.2f} GHz" if hz else "not measured"
+    print(f"\nArithmetic estimate: the floating-point instructions of the compiled point "
+          f"function (objdump) at 2 per cycle at the measured clock ({clock}), plus the math "
+          "calls. When a call takes about this long it is bound by floating-point "
+          "throughput, and a batch, which does the same work per point, cannot come within "
+          "twice the copy (last column) unless the operations are cut or run several points "
+          "per instruction.\n")
+    print("| function | FP instructions, portable / native | estimate, portable (+ math calls) "
+          "| C 1 call | 2 × copy / point |")
+    print("|---|---|---|---|---|")
+    for name, (fp_p, fp_n), t_libm, single, copy in floor_rows:
+        if fp_p is None or not hz:
+            print(f"| {name} | n/a | n/a | {fmt_time(single)} | {fmt_time(2 * copy)} |")
+            continue
+        floor = fp_p / 2 / hz
+        print(f"| {name} | {fp_p} / {fp_n} | {fmt_time(floor)} (+ {fmt_time(t_libm)}) = "
+              f"{fmt_time(floor + t_libm)} | {fmt_time(single)} | {fmt_time(2 * copy)} |")
     f, xs = nested_program(args.depth)
     t0 = time.perf_counter()
     fwd = lower(jacobian_outputs(f, xs).function("j", ("x",)))
