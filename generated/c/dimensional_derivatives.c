@@ -8,8 +8,10 @@
 
 // Batches prefetch the inputs and outputs of the point PREFETCH_AHEAD points ahead: an
 // output line written without it is first read from memory (write-allocate) while the
-// stores wait; measured 20-25 % faster batches (bench/bench.py). No-op without GCC/Clang.
-#define PREFETCH_AHEAD 4
+// stores wait; measured 20-25 % faster batches (bench/bench.py). 8 points ahead is 5 %
+// faster than 4 for the linear models and the same for the rigid body (docs/codegen.md).
+// No-op without GCC/Clang.
+#define PREFETCH_AHEAD 8
 
 static void prefetch_read(const double *a, size_t count)
 {
