@@ -42,6 +42,7 @@ import sympy
 from derive.codegen import Function, Output, jacobian_outputs, load_compiled, load_numpy, lower
 from derive.codegen import render as render_spec
 from derive.codegen.binding import DEFAULT_CFLAGS, compiler_command
+from derive.codegen.cli import default_jobs
 
 C_FLAGS = [f for f in DEFAULT_CFLAGS if f not in ("-shared", "-fPIC")]
 #: What this machine allows: its own instruction set, FMA contraction (not the binding's
@@ -388,6 +389,20 @@ def c_timings(spec, fn, files, n, calls, workdir, flags=None):
     return json.loads(out)
 
 
+def cold_generate():
+    """Wall time of ``python -m derive generate --check`` in a new interpreter (what a user
+    runs: every model built and rendered, in parallel worker processes), or None."""
+    t0 = time.perf_counter()
+    run = subprocess.run([sys.executable, "-m", "derive", "generate", "--check"],
+                         capture_output=True, text=True)
+    t = time.perf_counter() - t0
+    if run.returncode != 0:
+        print(f"derive generate --check exited {run.returncode}: {run.stderr[-400:]}",
+              file=sys.stderr)
+        return None
+    return t
+
+
 def nested_program(depth):
     xs = sympy.symbols("x0:3")
     y = list(xs)
@@ -410,6 +425,7 @@ def main(argv=None):
     print(f"# derive codegen benchmark\n\nfactory: `{fname}`, N = {args.n}, "
           f"{os.cpu_count()} cores, numpy {np.__version__}, sympy {sympy.__version__}, "
           f"C flags `{' '.join(C_FLAGS)}`\n")
+    t_cold = cold_generate() if fname == "derive.models.model_specs" else None
     t0 = time.perf_counter()
     specs = list(factory())
     t_specs = time.perf_counter() - t0
@@ -461,7 +477,11 @@ def main(argv=None):
                                  c=c, c_native=c_native, calls=calls, fp=fp, py_c=py_c,
                                  py_c_batch=py_c_batch, backend=cmod.BACKEND))
     print("## Generation\n")
-    print(f"Building the specs: {fmt_time(t_specs)}\n")
+    print(f"Building the specs: {fmt_time(t_specs)} (one process)\n")
+    if t_cold is not None:
+        print(f"`derive generate` from a cold start (a new interpreter, {default_jobs()} "
+              f"worker processes, all models built and rendered, files compared): "
+              f"{fmt_time(t_cold)}\n")
     print("| model | render | bytes | first compile (binding) |")
     print("|---|---|---|---|")
     for name, t_render, size, t_comp in gen_rows:

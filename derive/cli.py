@@ -193,10 +193,11 @@ def _add_aircraft(sub) -> None:
 
 # ----------------------------------------------------------------------------- codegen hook
 def _model_specs():
-    """The models ``derive generate`` renders (``derive.models.model_specs``), imported late."""
-    from derive.models import model_specs
+    """The models ``derive generate`` renders, imported late: the builders of
+    ``derive.models.model_spec_groups``, which it runs in parallel worker processes."""
+    from derive.models import model_spec_groups
 
-    return model_specs()
+    return model_spec_groups()
 
 
 def _add_codegen_commands(sub) -> None:

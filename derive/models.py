@@ -162,10 +162,8 @@ def _linear_spec(model, params, inputs, doc):
     return ModelSpec(model.name, doc, (p,), (fn,), tuple(tfs), model.states, tuple(inputs))
 
 
-def model_specs() -> list:
-    """The model specifications of every checked-in generated module."""
-    from derive.codegen import Function, ModelSpec, Output, jacobian_outputs
-    from derive.equations import staged_explicit
+def linear_specs() -> list:
+    """The ``longitudinal`` and ``lateral`` model specifications (one linearization)."""
     from derive.linearize import linearize
 
     lin = linearize()
@@ -179,6 +177,14 @@ def model_specs() -> list:
         "Lateral perturbation model (beta, p, r, phi) about steady wings-level flight, in the\n"
         "frozen stability frame, expanded in the nondimensional stability derivatives.",
     )  # fmt: skip
+    return [lon, lat]
+
+
+def rigid_body_spec():
+    """The nonlinear ``rigid_body`` model specification (staged program and Jacobians)."""
+    from derive.codegen import Function, ModelSpec, Output, jacobian_outputs
+    from derive.equations import staged_explicit
+
     eom = staged_explicit(StabilityDerivativeAerodynamics(), ThrustCoefficients())
     x = _argument("x", tuple(s.name for s in eom.states), eom.states, "state")
     u = _argument("u", tuple(s.name for s in eom.inputs), eom.inputs, "inputs")
@@ -194,13 +200,31 @@ def model_specs() -> list:
                     replacements=eom.program)  # fmt: skip
     fn_j = jp.function("jacobians", ("x", "u", "p"),
                        "State derivative and its Jacobians (f, df/dx, df/du).")
-    rb = ModelSpec(
+    return ModelSpec(
         "rigid_body",
         "Nonlinear rigid-aircraft model (12 states, 3-2-1 Euler angles) with the\n"
         "stability-derivative aerodynamics and thrust coefficients of derive.aero.",
         (x, u, p), (fn_f, fn_j),
     )  # fmt: skip
-    return [lon, lat, rb, _dimensional_spec()]
+
+
+def model_spec_groups() -> list:
+    """Builders of the checked-in models, one per independent derivation.
+
+    ``derive generate`` runs each in its own worker process (models that share a
+    derivation, the two linear ones, are one group). Each builder returns a ModelSpec or a
+    list of them; together they give :func:`model_specs`, in its order.
+    """
+    return [linear_specs, rigid_body_spec, _dimensional_spec]
+
+
+def model_specs() -> list:
+    """The model specifications of every checked-in generated module."""
+    out = []
+    for build in model_spec_groups():
+        built = build()
+        out.extend(built if isinstance(built, list) else [built])
+    return out
 
 
 def _dimensional_spec():

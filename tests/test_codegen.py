@@ -40,6 +40,7 @@ from derive.codegen.binding import CompilerNotFoundWarning
 from derive.codegen.examples import (
     damped_pendulum,
     mass_spring_damper,
+    rigid_body,
     rigid_body_equations,
     toy_model_specs,
 )
@@ -577,7 +578,45 @@ def test_generate_command_writes_then_check_detects_a_hand_edit(tmp_path, capsys
     assert args.func(args) == 1
     out = capsys.readouterr()
     assert "-# hand edit" in out.out and "derive generate" in out.out
-    assert "rendering mass_spring_damper" in out.err  # progress goes to stderr with --check
+    assert "rendered mass_spring_damper" in out.err  # progress goes to stderr with --check
+
+
+def _pendulum_and_spring():
+    return [damped_pendulum(), mass_spring_damper()]
+
+
+def test_parallel_generation_writes_the_same_bytes_as_one_process(tmp_path):
+    """Builders run in worker processes (one group returning two models, one returning a
+    ModelSpec, one ModelSpec given directly); the files equal a one-process run."""
+    from derive.codegen.cli import build_and_render
+
+    items = [_pendulum_and_spring, rigid_body, mass_spring_damper()]
+    with pytest.raises(ValueError, match="mass_spring_damper.*already rendered"):
+        build_and_render(items, progress=lambda s: None, jobs=2)
+    items = items[:2]
+    lines = []
+    parallel = build_and_render(items, progress=lines.append, jobs=2)
+    serial = build_and_render(items, progress=lambda s: None, jobs=1)
+    assert list(parallel) == list(serial)  # same order: the order of the items
+    assert parallel == serial
+    assert sorted(parallel) == sorted(f for m in ("damped_pendulum", "mass_spring_damper",
+                                                  "rigid_body")
+                                      for f in (f"{m}.py", f"c/{m}.c", f"c/{m}.h"))
+    assert "  built damped_pendulum, mass_spring_damper in" in " ".join(lines)
+    with pytest.raises(ValueError, match="jobs = 0"):
+        build_and_render(items, jobs=0)
+
+
+def test_generate_rejects_a_bad_jobs_count(capsys):
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="derive")
+    sub = parser.add_subparsers(dest="command")
+    add_generate_parser(sub, lambda: [])
+    with pytest.raises(SystemExit):
+        parser.parse_args(["generate", "--jobs", "0"])
+    assert "--jobs '0': expected a positive whole number" in capsys.readouterr().err
+    assert parser.parse_args(["generate", "-j", "3"]).jobs == 3
 
 
 def test_run_generate_reports_progress(tmp_path):

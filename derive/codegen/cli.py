@@ -12,43 +12,116 @@ where ``specs_factory()`` returns the list of :class:`~derive.codegen.ModelSpec`
 from __future__ import annotations
 
 import argparse
+import multiprocessing
+import os
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-__all__ = ["run_generate", "add_generate_parser", "DEFAULT_OUT", "render_all"]
+__all__ = ["run_generate", "add_generate_parser", "DEFAULT_OUT", "build_and_render",
+           "default_jobs"]
 
 #: Default output folder: ``<repo>/generated``.
 DEFAULT_OUT = Path(__file__).resolve().parents[2] / "generated"
 
 
-def render_all(specs, progress=print) -> dict[str, str]:
-    """Render several models into one file dict, reporting each model's time."""
+def _build_and_render(item):
+    """Worker of :func:`build_and_render`: build a group of models (``item`` is a ModelSpec
+    or a callable returning one or a list of them) and render them.
+
+    Returns (build seconds, [(name, files, render seconds), ...])."""
     from derive.codegen.render import render
 
-    files: dict[str, str] = {}
+    start = time.perf_counter()
+    built = item() if callable(item) else item
+    specs = list(built) if isinstance(built, list | tuple) else [built]
+    t_build = time.perf_counter() - start
+    out = []
     for spec in specs:
-        start = time.perf_counter()
-        progress(f"  rendering {spec.name} ...")
-        out = render(spec)
+        t0 = time.perf_counter()
+        out.append((spec.name, render(spec), time.perf_counter() - t0))
+    return t_build, out
+
+
+def _merge(rendered) -> dict[str, str]:
+    files: dict[str, str] = {}
+    for name, out, _ in rendered:
         clash = set(out) & set(files)
         if clash:
             raise ValueError(
-                f"model {spec.name!r} renders {sorted(clash)}, already rendered by another "
+                f"model {name!r} renders {sorted(clash)}, already rendered by another "
                 "model; give every model a distinct name"
             )
         files.update(out)
-        progress(f"  rendered {spec.name} in {time.perf_counter() - start:.1f} s")
     return files
 
 
-def run_generate(specs_factory, out_dir=None, check: bool = False, progress=print) -> int:
+def default_jobs() -> int:
+    """Worker processes of ``derive generate``: the cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def build_and_render(items, progress=print, jobs: int | None = None) -> dict[str, str]:
+    """Build and render model groups, in ``jobs`` worker processes when there are several.
+
+    Parameters
+    ----------
+    items : sequence
+        ModelSpecs, or callables returning a ModelSpec or a list of them (each callable is
+        one unit of work: models that share a derivation belong in one callable).
+    progress : callable
+        Receives one line per model as it is finished.
+    jobs : int, optional
+        Worker processes (default :func:`default_jobs`); 1 works in this process. The files
+        do not depend on it: rendering is deterministic.
+
+    Returns
+    -------
+    dict of str to str
+        Relative path -> text, in the order of ``items``.
+    """
+    items = list(items)
+    jobs = default_jobs() if jobs is None else int(jobs)
+    if jobs < 1:
+        raise ValueError(f"jobs = {jobs}: expected a positive number of worker processes")
+    done = {}
+
+    def report(k, result):
+        t_build, rendered = result
+        done[k] = rendered
+        names = ", ".join(name for name, _, _ in rendered)
+        progress(f"  built {names} in {t_build:.1f} s")
+        for name, _, t_render in rendered:
+            progress(f"  rendered {name} in {t_render:.1f} s")
+
+    if jobs == 1 or len(items) < 2:
+        for k, item in enumerate(items):
+            report(k, _build_and_render(item))
+    else:
+        # fork where available: the workers inherit the imported engine (no re-import)
+        method = "fork" if "fork" in multiprocessing.get_all_start_methods() else None
+        with ProcessPoolExecutor(max_workers=min(jobs, len(items)),
+                                 mp_context=multiprocessing.get_context(method)) as pool:
+            futures = {pool.submit(_build_and_render, item): k for k, item in enumerate(items)}
+            for fut in as_completed(futures):
+                report(futures[fut], fut.result())
+    return _merge([r for k in range(len(items)) for r in done[k]])
+
+
+def run_generate(specs_factory, out_dir=None, check: bool = False, progress=print,
+                 jobs: int | None = None) -> int:
     """Generate (or check) the files of every model.
 
     Parameters
     ----------
     specs_factory : callable
-        Returns the models to generate (a sequence of ModelSpec); called once.
+        Returns the models to generate: a sequence of ModelSpecs, or of callables that
+        build them (one or a list of ModelSpecs each), which then run in parallel; called
+        once.
     out_dir : path-like, optional
         Output folder, default ``<repo>/generated``.
     check : bool
@@ -56,6 +129,8 @@ def run_generate(specs_factory, out_dir=None, check: bool = False, progress=prin
         print a unified diff plus the command to run when they differ.
     progress : callable
         Receives progress lines (default ``print``); pass ``lambda s: None`` to silence.
+    jobs : int, optional
+        Worker processes for building and rendering (default: the usable cores).
 
     Returns
     -------
@@ -76,10 +151,12 @@ def run_generate(specs_factory, out_dir=None, check: bool = False, progress=prin
 
     out = Path(out_dir) if out_dir is not None else DEFAULT_OUT
     start = time.perf_counter()
-    progress("building model specifications ...")
-    specs = list(specs_factory())
-    progress(f"built {len(specs)} model(s) in {time.perf_counter() - start:.1f} s")
-    files = render_all(specs, progress)
+    items = list(specs_factory())
+    n_jobs = default_jobs() if jobs is None else jobs
+    progress(f"building and rendering {len(items)} model group(s) with {n_jobs} process(es)"
+             " ...")
+    files = build_and_render(items, progress, jobs)
+    progress(f"built and rendered in {time.perf_counter() - start:.1f} s")
     if check:
         ok, diff = check_files(files, out)
         if ok:
@@ -90,6 +167,17 @@ def run_generate(specs_factory, out_dir=None, check: bool = False, progress=prin
     paths = write(files, out)
     progress(f"wrote {len(paths)} files under {out} in {time.perf_counter() - start:.1f} s")
     return 0
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(
+            f"--jobs {text!r}: expected a positive whole number of worker processes, e.g. 2")
+    return value
 
 
 def add_generate_parser(subparsers, specs_factory) -> argparse.ArgumentParser:
@@ -135,10 +223,14 @@ def add_generate_parser(subparsers, specs_factory) -> argparse.ArgumentParser:
                    help=f"output folder (default: {DEFAULT_OUT})")
     p.add_argument("--check", action="store_true",
                    help="exit 1 with a diff when the output folder is out of date")
+    p.add_argument("--jobs", "-j", type=_positive_int, default=None, metavar="N",
+                   help="worker processes (default: the usable cores; the files do not "
+                        "depend on it)")
 
     def func(args):
         progress = (lambda s: print(s, file=sys.stderr)) if args.check else print
-        return run_generate(specs_factory, args.out, check=args.check, progress=progress)
+        return run_generate(specs_factory, args.out, check=args.check, progress=progress,
+                            jobs=args.jobs)
 
     p.set_defaults(func=func)
     return p
