@@ -35,7 +35,10 @@ __all__ = [
     "LATERAL_PARAMETERS",
     "LONGITUDINAL_PARAMETERS",
     "RIGID_BODY_PARAMETERS",
+    "linear_specs",
+    "model_spec_groups",
     "model_specs",
+    "rigid_body_spec",
     "parameter_units",
     "transfer_function_polynomials",
 ]
@@ -223,7 +226,7 @@ def model_specs() -> list:
     out = []
     for build in model_spec_groups():
         built = build()
-        out.extend(built if isinstance(built, list) else [built])
+        out.extend(built if isinstance(built, list | tuple) else [built])
     return out
 
 

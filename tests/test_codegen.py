@@ -37,6 +37,7 @@ from derive.codegen import (
     write,
 )
 from derive.codegen.binding import CompilerNotFoundWarning
+from derive.codegen.cse import horner
 from derive.codegen.examples import (
     damped_pendulum,
     mass_spring_damper,
@@ -733,3 +734,73 @@ def test_power_folding_turns_divisions_into_products_and_keeps_values():
     full[r] = 1 / full[s]
     for new, old in zip(e, exprs, strict=True):
         assert abs(float(new.subs(full)) - float(old.subs(full))) < 1e-12
+
+
+def test_entry_names_that_would_redefine_a_header_macro_are_rejected():
+    a = sympy.Symbol("a")
+    p = Argument("p", (a,), ("a",), ("1",))
+    cases = [
+        ((Output("d", sympy.Matrix([a, 2 * a]), names=("SIZE", "x")),),
+         "M_G_D_SIZE would stand for both the size of output 'd' and entry 'SIZE'"),
+        ((Output("d", sympy.Matrix([a, 2 * a]), names=("X_ROWS", "y")),
+          Output("d_x", sympy.Matrix([a]))),
+         "M_G_D_X_ROWS would stand for both entry 'X_ROWS' of output 'd' and the rows"),
+    ]
+    for outs, match in cases:
+        spec = ModelSpec("m", "", (p,), (Function("g", ("p",), outs),))
+        with pytest.raises(SpecError, match=match):
+            render(spec)
+
+
+def test_horner_form_keeps_the_value_of_random_sums(rng):
+    """Random sums of products (integer, negative and half powers, functions of sums,
+    numbers): the Horner form is the same expression, and it is deterministic."""
+    syms = sympy.symbols("a b c x y")
+    factors = [*syms, sympy.sin(syms[0] + syms[3]), sympy.sqrt(syms[4]), 1 / syms[2],
+               syms[1] ** 2, sympy.Rational(3, 7), sympy.Float(0.25)]
+    for _ in range(60):
+        terms = []
+        for _ in range(int(rng.integers(2, 8))):
+            k = int(rng.integers(1, 4))
+            terms.append(sympy.Mul(*[factors[int(i)] for i in rng.integers(0, len(factors), k)]))
+        e = sympy.Add(*terms)
+        h = horner(e)
+        assert sympy.expand(h - e) == 0, (e, h)
+        assert sympy.count_ops(h) <= sympy.count_ops(e)
+        assert horner(e) == h and str(horner(e)) == str(h)
+
+
+def test_horner_form_leaves_noncommutative_products_alone():
+    A, B, C = sympy.symbols("A B C", commutative=False)
+    for e in (B * A + C * A, A * B * A + A * C):
+        assert horner(e) == e
+
+
+def test_horner_form_drops_terms_that_cancel():
+    a, b, x = sympy.symbols("a b x")
+    h = horner(sympy.sin(a * x + b * x) - sympy.sin(x * (a + b)) + a * x)
+    assert h == a * x
+
+
+def _broken_builder():
+    raise ValueError("no aircraft data")
+
+
+def _not_a_spec():
+    return [damped_pendulum(), 3]
+
+
+def test_generate_runs_unpicklable_builders_in_this_process_and_names_a_failing_one():
+    from derive.codegen.cli import build_and_render, worker_count
+
+    items = [lambda: damped_pendulum(), mass_spring_damper]
+    assert worker_count(items, jobs=2) == 1  # a lambda cannot be sent to a worker
+    files = build_and_render(items, progress=lambda s: None, jobs=2)
+    assert "c/damped_pendulum.c" in files and "mass_spring_damper.py" in files
+    assert worker_count([damped_pendulum, mass_spring_damper], jobs=2) == 2
+    assert worker_count([damped_pendulum], jobs=2) == 1
+    with pytest.raises(RuntimeError, match="model '_broken_builder' failed in a worker "
+                       "process: ValueError: no aircraft data; run with --jobs 1"):
+        build_and_render([damped_pendulum, _broken_builder], progress=lambda s: None, jobs=2)
+    with pytest.raises(TypeError, match="model builder '_not_a_spec' gave a int, expected"):
+        build_and_render([_not_a_spec], progress=lambda s: None, jobs=1)

@@ -5,8 +5,10 @@ The CLI owner wires it in with two lines in ``derive/cli.py``::
     from derive.codegen import add_generate_parser
     add_generate_parser(subparsers, specs_factory)   # subparsers = parser.add_subparsers()
 
-where ``specs_factory()`` returns the list of :class:`~derive.codegen.ModelSpec` to generate
-(``derive.models.model_specs``). The parser sets ``args.func``, so ``main`` only calls it.
+where ``specs_factory()`` returns the models to generate: :class:`~derive.codegen.ModelSpec`
+objects, or module-level builders returning one or a list of them, which run in parallel
+worker processes (``derive.models.model_spec_groups``). The parser sets ``args.func``, so
+``main`` only calls it.
 """
 
 from __future__ import annotations
@@ -14,13 +16,14 @@ from __future__ import annotations
 import argparse
 import multiprocessing
 import os
+import pickle
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 __all__ = ["run_generate", "add_generate_parser", "DEFAULT_OUT", "build_and_render",
-           "default_jobs"]
+           "default_jobs", "worker_count"]
 
 #: Default output folder: ``<repo>/generated``.
 DEFAULT_OUT = Path(__file__).resolve().parents[2] / "generated"
@@ -32,16 +35,48 @@ def _build_and_render(item):
 
     Returns (build seconds, [(name, files, render seconds), ...])."""
     from derive.codegen.render import render
+    from derive.codegen.spec import ModelSpec
 
     start = time.perf_counter()
     built = item() if callable(item) else item
-    specs = list(built) if isinstance(built, list | tuple) else [built]
+    specs = [built] if isinstance(built, ModelSpec) else list(built)
+    for spec in specs:
+        if not isinstance(spec, ModelSpec):
+            raise TypeError(
+                f"model builder {_label(item)} gave a {type(spec).__name__}, expected a "
+                "ModelSpec or a list of them"
+            )
     t_build = time.perf_counter() - start
     out = []
     for spec in specs:
         t0 = time.perf_counter()
         out.append((spec.name, render(spec), time.perf_counter() - t0))
     return t_build, out
+
+
+def _label(item) -> str:
+    """How an item of :func:`build_and_render` is named in messages."""
+    name = getattr(item, "name", None) or getattr(item, "__qualname__", None)
+    return repr(name) if name else repr(item)
+
+
+def _picklable(item) -> bool:
+    try:
+        pickle.dumps(item)
+    except Exception:  # lambdas, local functions, objects holding them
+        return False
+    return True
+
+
+def worker_count(items, jobs: int | None = None) -> int:
+    """Processes :func:`build_and_render` uses for ``items``: 1 when there is one item, or
+    when an item cannot be sent to a worker (a lambda or a local function)."""
+    jobs = default_jobs() if jobs is None else int(jobs)
+    if jobs < 1:
+        raise ValueError(f"jobs = {jobs}: expected a positive number of worker processes")
+    if len(items) < 2 or not all(_picklable(it) for it in items):
+        return 1
+    return min(jobs, len(items))
 
 
 def _merge(rendered) -> dict[str, str]:
@@ -72,7 +107,9 @@ def build_and_render(items, progress=print, jobs: int | None = None) -> dict[str
     ----------
     items : sequence
         ModelSpecs, or callables returning a ModelSpec or a list of them (each callable is
-        one unit of work: models that share a derivation belong in one callable).
+        one unit of work: models that share a derivation belong in one callable). To run
+        in worker processes they must be picklable (module-level functions); otherwise
+        everything runs in this process (:func:`worker_count`).
     progress : callable
         Receives one line per model as it is finished.
     jobs : int, optional
@@ -85,9 +122,7 @@ def build_and_render(items, progress=print, jobs: int | None = None) -> dict[str
         Relative path -> text, in the order of ``items``.
     """
     items = list(items)
-    jobs = default_jobs() if jobs is None else int(jobs)
-    if jobs < 1:
-        raise ValueError(f"jobs = {jobs}: expected a positive number of worker processes")
+    workers = worker_count(items, jobs)
     done = {}
 
     def report(k, result):
@@ -98,17 +133,31 @@ def build_and_render(items, progress=print, jobs: int | None = None) -> dict[str
         for name, _, t_render in rendered:
             progress(f"  rendered {name} in {t_render:.1f} s")
 
-    if jobs == 1 or len(items) < 2:
+    if workers == 1:
         for k, item in enumerate(items):
             report(k, _build_and_render(item))
-    else:
-        # fork where available: the workers inherit the imported engine (no re-import)
-        method = "fork" if "fork" in multiprocessing.get_all_start_methods() else None
-        with ProcessPoolExecutor(max_workers=min(jobs, len(items)),
-                                 mp_context=multiprocessing.get_context(method)) as pool:
-            futures = {pool.submit(_build_and_render, item): k for k, item in enumerate(items)}
-            for fut in as_completed(futures):
-                report(futures[fut], fut.result())
+        return _merge([r for k in range(len(items)) for r in done[k]])
+    # fork on Linux before Python 3.12: the workers inherit the imported engine (no
+    # re-import); later Pythons warn about forking a threaded process, so forkserver
+    method = "fork" if sys.version_info < (3, 12) else "forkserver"
+    if method not in multiprocessing.get_all_start_methods():
+        method = "spawn"
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context(method))
+    try:
+        futures = {pool.submit(_build_and_render, item): k for k, item in enumerate(items)}
+        for fut in as_completed(futures):
+            k = futures[fut]
+            try:
+                result = fut.result()
+            except Exception as exc:
+                raise RuntimeError(
+                    f"building or rendering model {_label(items[k])} failed in a worker "
+                    f"process: {type(exc).__name__}: {exc}; run with --jobs 1 for a local "
+                    "traceback"
+                ) from exc
+            report(k, result)
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
     return _merge([r for k in range(len(items)) for r in done[k]])
 
 
@@ -152,9 +201,8 @@ def run_generate(specs_factory, out_dir=None, check: bool = False, progress=prin
     out = Path(out_dir) if out_dir is not None else DEFAULT_OUT
     start = time.perf_counter()
     items = list(specs_factory())
-    n_jobs = default_jobs() if jobs is None else jobs
-    progress(f"building and rendering {len(items)} model group(s) with {n_jobs} process(es)"
-             " ...")
+    progress(f"building and rendering {len(items)} model group(s) with "
+             f"{worker_count(items, jobs)} process(es) ...")
     files = build_and_render(items, progress, jobs)
     progress(f"built and rendered in {time.perf_counter() - start:.1f} s")
     if check:

@@ -22,8 +22,9 @@ from derive.codegen.spec import Function, Output, SpecError
 __all__ = ["Program", "lower", "horner", "jacobian_outputs", "JacobianProgram", "CSE_OPTIONS"]
 
 #: Options passed to :func:`sympy.cse`. ``order="canonical"`` is required for byte-identical
-#: output across processes (``"none"`` depends on hash order); ``optimizations="basic"``
-#: was measured slower on the toy models and gives no fewer operations (see docs/codegen.md).
+#: output across processes (``"none"`` depends on hash order). ``optimizations=None`` for the
+#: main pass; :func:`lower` runs a second, ``"basic"`` pass over the short statements of the
+#: Horner candidate only (on the full expressions it is 3-10x slower; see docs/codegen.md).
 CSE_OPTIONS = {"optimizations": None, "order": "canonical"}
 
 
@@ -218,7 +219,10 @@ def _horner_terms(terms):
             rest.append((c, p, o))
     inner = _horner_terms(inside)
     taken = sympy.Mul(key, inner, evaluate=False) if inner.is_Add else key * inner
-    return sympy.Add(taken, _horner_terms(rest), evaluate=False) if rest else taken
+    others = _horner_terms(rest) if rest else sympy.S.Zero
+    if others == 0 or taken == 0:  # terms that cancelled
+        return taken + others
+    return sympy.Add(taken, others, evaluate=False)
 
 
 def horner(expr):
@@ -240,7 +244,7 @@ def horner(expr):
     if expr.is_Atom:
         return expr
     args = [horner(a) for a in expr.args]
-    if expr.is_Add:
+    if expr.is_Add and expr.is_commutative:  # factor order matters for matrices, operators
         return _horner_terms([_term(a) for a in args])
     return expr.func(*args)
 

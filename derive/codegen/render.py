@@ -193,6 +193,33 @@ def _function_context(spec: ModelSpec, fn: Function, cse: bool) -> dict:
     }
 
 
+def _check_header_macros(model: str, arguments, functions) -> None:
+    """The C header defines one macro per size and slot; two with the same name would
+    silently redefine each other (the compiler only warns), so that is a SpecError."""
+    seen = {}
+
+    def define(macro, what):
+        if macro in seen:
+            raise SpecError(
+                f"model {model!r}: the C header macro {macro} would stand for both "
+                f"{seen[macro]} and {what}; rename one of them"
+            )
+        seen[macro] = what
+
+    m = model.upper()
+    for a in arguments:
+        define(f"{m}_N_{a['name'].upper()}", f"the length of argument {a['name']!r}")
+        for s in a["slots"]:
+            define(f"{m}_{a['name'].upper()}_{s['name']}", f"slot {s['name']!r} of {a['name']!r}")
+    for fn in functions:
+        for o in fn["outputs"]:
+            stem = f"{m}_{fn['name'].upper()}_{o['name'].upper()}"
+            for part in ("ROWS", "COLS", "SIZE"):
+                define(f"{stem}_{part}", f"the {part.lower()} of output {o['name']!r}")
+            for n in o["names"]:
+                define(f"{stem}_{n}", f"entry {n!r} of output {o['name']!r}")
+
+
 def _transfer_function(spec: ModelSpec):
     if not spec.transfer_functions:
         return None
@@ -247,6 +274,8 @@ def render(spec: ModelSpec, *, cse: bool = True) -> dict[str, str]:
     tf_context = None
     if tf is not None:
         tf_context = {"function": _function_context(spec, tf[0], cse), "keys": tf[1]}
+    _check_header_macros(spec.name, [_argument_context(a) for a in spec.arguments],
+                         functions + ([tf_context["function"]] if tf_context else []))
     context = {
         "model": spec.name,
         "MODEL": spec.name.upper(),
