@@ -126,6 +126,33 @@ def _dtype(*arrays):
     return np.complex128 if any(a.dtype.kind == "c" for a in arrays) else np.float64
 
 
+def _outputs(out, function, batch, dtype, layout):
+    """The arrays given as ``out=``, checked against the result shapes and dtype; those with
+    constant zero entries are zeroed (the kernels write only the other entries)."""
+    if isinstance(out, np.ndarray):
+        out = (out,)
+    if not isinstance(out, tuple | list) or len(out) != len(layout):
+        expected = "an array" if len(layout) == 1 else f"a tuple of {len(layout)} arrays"
+        found = type(out).__name__
+        if isinstance(out, tuple | list):
+            found += f" of {len(out)}"
+        raise TypeError(f"{function}: out must be {expected}, one per result, found {found}")
+    for k, (a, (shape, zero)) in enumerate(zip(out, layout, strict=True)):
+        want = batch + shape
+        if (not isinstance(a, np.ndarray) or a.shape != want or a.dtype != dtype
+                or not a.flags.c_contiguous or not a.flags.writeable):
+            found = (f"a {a.dtype} array of shape {a.shape}" if isinstance(a, np.ndarray)
+                     else f"a {type(a).__name__}")
+            raise ValueError(
+                f"{function}: out[{k}] must be a writable C-contiguous {np.dtype(dtype).name} "
+                f"array of shape {want}, found {found}; allocate it with "
+                f"np.empty({want}, dtype=np.{np.dtype(dtype).name})"
+            )
+        if zero:
+            a[...] = 0
+    return tuple(out)
+
+
 def _batch(arrays):
     n, where = None, None
     batched = False
@@ -240,7 +267,7 @@ def _dimensional_derivatives_kernel(p, d):
     d[41] = p_44*t24
 
 
-def dimensional_derivatives(p):
+def dimensional_derivatives(p, *, out=None):
     """The dimensional stability parameters of Tables 7.1 and 7.2 (derived).
 
     Parameters
@@ -253,6 +280,9 @@ def dimensional_derivatives(p):
         Cl_dr, Cn_beta, Cn_betadot, Cn_p, Cn_r, Cn_da, Cn_dr, CTx, CTx_u, CTz, CTz_u,
         CmT, CmT_u, CmT_alpha, ClT_beta, CnT_beta, m, Ixx, Iyy, Izz, S, b, cbar, rho, V,
         alpha.
+    out : ndarray, optional
+        Arrays to write the result into and return (no allocation): C-contiguous,
+        writable, float64 (complex128 for complex inputs), of the shape below.
 
     Returns
     -------
@@ -275,7 +305,10 @@ def dimensional_derivatives(p):
     p = _argument(p, "p", 55)
     batch = _batch({ "p": p })
     dtype = _dtype(p)
-    d = np.zeros(batch + (42,), dtype=dtype)
+    if out is None:
+        d = np.zeros(batch + (42,), dtype=dtype)
+    else:
+        d, = _outputs(out, "dimensional_derivatives", batch, dtype, (((42,), True), ))
     if not batch:
         _dimensional_derivatives_kernel(p, d.reshape(42))
     else:

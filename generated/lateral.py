@@ -109,6 +109,33 @@ def _dtype(*arrays):
     return np.complex128 if any(a.dtype.kind == "c" for a in arrays) else np.float64
 
 
+def _outputs(out, function, batch, dtype, layout):
+    """The arrays given as ``out=``, checked against the result shapes and dtype; those with
+    constant zero entries are zeroed (the kernels write only the other entries)."""
+    if isinstance(out, np.ndarray):
+        out = (out,)
+    if not isinstance(out, tuple | list) or len(out) != len(layout):
+        expected = "an array" if len(layout) == 1 else f"a tuple of {len(layout)} arrays"
+        found = type(out).__name__
+        if isinstance(out, tuple | list):
+            found += f" of {len(out)}"
+        raise TypeError(f"{function}: out must be {expected}, one per result, found {found}")
+    for k, (a, (shape, zero)) in enumerate(zip(out, layout, strict=True)):
+        want = batch + shape
+        if (not isinstance(a, np.ndarray) or a.shape != want or a.dtype != dtype
+                or not a.flags.c_contiguous or not a.flags.writeable):
+            found = (f"a {a.dtype} array of shape {a.shape}" if isinstance(a, np.ndarray)
+                     else f"a {type(a).__name__}")
+            raise ValueError(
+                f"{function}: out[{k}] must be a writable C-contiguous {np.dtype(dtype).name} "
+                f"array of shape {want}, found {found}; allocate it with "
+                f"np.empty({want}, dtype=np.{np.dtype(dtype).name})"
+            )
+        if zero:
+            a[...] = 0
+    return tuple(out)
+
+
 def _batch(arrays):
     n, where = None, None
     batched = False
@@ -226,7 +253,7 @@ def _state_matrices_kernel(p, A, B):
     B[5] = t21*(t3*(p_1*t47 + p_5*t30) - t0*t47)
 
 
-def state_matrices(p):
+def state_matrices(p, *, out=None):
     """Solved state-space matrices x' = A x + B u of the perturbation model.
 
     Parameters
@@ -236,6 +263,9 @@ def state_matrices(p):
         Order: Cy_beta, Cy_betadot, Cy_p, Cy_r, Cy_da, Cy_dr, Cl_beta, Cl_betadot, Cl_p, Cl_r,
         Cl_da, Cl_dr, Cn_beta, Cn_betadot, Cn_p, Cn_r, Cn_da, Cn_dr, ClT_beta, CnT_beta,
         m, g, Ixx, Izz, Ixz, S, b, rho, V, alpha, gamma.
+    out : tuple of ndarray, optional
+        Arrays to write the results into and return (no allocation): C-contiguous,
+        writable, float64 (complex128 for complex inputs), of the shapes below.
 
     Returns
     -------
@@ -256,8 +286,11 @@ def state_matrices(p):
     p = _argument(p, "p", 31)
     batch = _batch({ "p": p })
     dtype = _dtype(p)
-    A = np.zeros(batch + (4, 4,), dtype=dtype)
-    B = np.zeros(batch + (4, 2,), dtype=dtype)
+    if out is None:
+        A = np.zeros(batch + (4, 4,), dtype=dtype)
+        B = np.zeros(batch + (4, 2,), dtype=dtype)
+    else:
+        A, B = _outputs(out, "state_matrices", batch, dtype, (((4, 4,), True), ((4, 2,), True), ))
     if not batch:
         _state_matrices_kernel(p, A.reshape(16), B.reshape(8))
     else:
@@ -660,7 +693,7 @@ def _transfer_function_coefficients_kernel(p, num_beta_delta_a, den_beta_delta_a
     den_phi_delta_r[4] = t121
 
 
-def _transfer_function_coefficients(p):
+def _transfer_function_coefficients(p, *, out=None):
     """Numerator and denominator coefficients (highest power first) of the transfer functions.
 
     Parameters
@@ -670,6 +703,9 @@ def _transfer_function_coefficients(p):
         Order: Cy_beta, Cy_betadot, Cy_p, Cy_r, Cy_da, Cy_dr, Cl_beta, Cl_betadot, Cl_p, Cl_r,
         Cl_da, Cl_dr, Cn_beta, Cn_betadot, Cn_p, Cn_r, Cn_da, Cn_dr, ClT_beta, CnT_beta,
         m, g, Ixx, Izz, Ixz, S, b, rho, V, alpha, gamma.
+    out : tuple of ndarray, optional
+        Arrays to write the results into and return (no allocation): C-contiguous,
+        writable, float64 (complex128 for complex inputs), of the shapes below.
 
     Returns
     -------
@@ -702,22 +738,25 @@ def _transfer_function_coefficients(p):
     p = _argument(p, "p", 31)
     batch = _batch({ "p": p })
     dtype = _dtype(p)
-    num_beta_delta_a = np.empty(batch + (4,), dtype=dtype)
-    den_beta_delta_a = np.empty(batch + (5,), dtype=dtype)
-    num_p_delta_a = np.empty(batch + (4,), dtype=dtype)
-    den_p_delta_a = np.empty(batch + (5,), dtype=dtype)
-    num_r_delta_a = np.empty(batch + (4,), dtype=dtype)
-    den_r_delta_a = np.empty(batch + (5,), dtype=dtype)
-    num_phi_delta_a = np.zeros(batch + (4,), dtype=dtype)
-    den_phi_delta_a = np.empty(batch + (5,), dtype=dtype)
-    num_beta_delta_r = np.empty(batch + (4,), dtype=dtype)
-    den_beta_delta_r = np.empty(batch + (5,), dtype=dtype)
-    num_p_delta_r = np.empty(batch + (4,), dtype=dtype)
-    den_p_delta_r = np.empty(batch + (5,), dtype=dtype)
-    num_r_delta_r = np.empty(batch + (4,), dtype=dtype)
-    den_r_delta_r = np.empty(batch + (5,), dtype=dtype)
-    num_phi_delta_r = np.zeros(batch + (4,), dtype=dtype)
-    den_phi_delta_r = np.empty(batch + (5,), dtype=dtype)
+    if out is None:
+        num_beta_delta_a = np.empty(batch + (4,), dtype=dtype)
+        den_beta_delta_a = np.empty(batch + (5,), dtype=dtype)
+        num_p_delta_a = np.empty(batch + (4,), dtype=dtype)
+        den_p_delta_a = np.empty(batch + (5,), dtype=dtype)
+        num_r_delta_a = np.empty(batch + (4,), dtype=dtype)
+        den_r_delta_a = np.empty(batch + (5,), dtype=dtype)
+        num_phi_delta_a = np.zeros(batch + (4,), dtype=dtype)
+        den_phi_delta_a = np.empty(batch + (5,), dtype=dtype)
+        num_beta_delta_r = np.empty(batch + (4,), dtype=dtype)
+        den_beta_delta_r = np.empty(batch + (5,), dtype=dtype)
+        num_p_delta_r = np.empty(batch + (4,), dtype=dtype)
+        den_p_delta_r = np.empty(batch + (5,), dtype=dtype)
+        num_r_delta_r = np.empty(batch + (4,), dtype=dtype)
+        den_r_delta_r = np.empty(batch + (5,), dtype=dtype)
+        num_phi_delta_r = np.zeros(batch + (4,), dtype=dtype)
+        den_phi_delta_r = np.empty(batch + (5,), dtype=dtype)
+    else:
+        num_beta_delta_a, den_beta_delta_a, num_p_delta_a, den_p_delta_a, num_r_delta_a, den_r_delta_a, num_phi_delta_a, den_phi_delta_a, num_beta_delta_r, den_beta_delta_r, num_p_delta_r, den_p_delta_r, num_r_delta_r, den_r_delta_r, num_phi_delta_r, den_phi_delta_r = _outputs(out, "transfer_function_coefficients", batch, dtype, (((4,), False), ((5,), False), ((4,), False), ((5,), False), ((4,), False), ((5,), False), ((4,), True), ((5,), False), ((4,), False), ((5,), False), ((4,), False), ((5,), False), ((4,), False), ((5,), False), ((4,), True), ((5,), False), ))
     if not batch:
         _transfer_function_coefficients_kernel(p, num_beta_delta_a.reshape(4), den_beta_delta_a.reshape(5), num_p_delta_a.reshape(4), den_p_delta_a.reshape(5), num_r_delta_a.reshape(4), den_r_delta_a.reshape(5), num_phi_delta_a.reshape(4), den_phi_delta_a.reshape(5), num_beta_delta_r.reshape(4), den_beta_delta_r.reshape(5), num_p_delta_r.reshape(4), den_p_delta_r.reshape(5), num_r_delta_r.reshape(4), den_r_delta_r.reshape(5), num_phi_delta_r.reshape(4), den_phi_delta_r.reshape(5))
     else:

@@ -112,6 +112,33 @@ def _dtype(*arrays):
     return np.complex128 if any(a.dtype.kind == "c" for a in arrays) else np.float64
 
 
+def _outputs(out, function, batch, dtype, layout):
+    """The arrays given as ``out=``, checked against the result shapes and dtype; those with
+    constant zero entries are zeroed (the kernels write only the other entries)."""
+    if isinstance(out, np.ndarray):
+        out = (out,)
+    if not isinstance(out, tuple | list) or len(out) != len(layout):
+        expected = "an array" if len(layout) == 1 else f"a tuple of {len(layout)} arrays"
+        found = type(out).__name__
+        if isinstance(out, tuple | list):
+            found += f" of {len(out)}"
+        raise TypeError(f"{function}: out must be {expected}, one per result, found {found}")
+    for k, (a, (shape, zero)) in enumerate(zip(out, layout, strict=True)):
+        want = batch + shape
+        if (not isinstance(a, np.ndarray) or a.shape != want or a.dtype != dtype
+                or not a.flags.c_contiguous or not a.flags.writeable):
+            found = (f"a {a.dtype} array of shape {a.shape}" if isinstance(a, np.ndarray)
+                     else f"a {type(a).__name__}")
+            raise ValueError(
+                f"{function}: out[{k}] must be a writable C-contiguous {np.dtype(dtype).name} "
+                f"array of shape {want}, found {found}; allocate it with "
+                f"np.empty({want}, dtype=np.{np.dtype(dtype).name})"
+            )
+        if zero:
+            a[...] = 0
+    return tuple(out)
+
+
 def _batch(arrays):
     n, where = None, None
     batched = False
@@ -200,7 +227,7 @@ def _state_matrices_kernel(p, A, B):
     B[2] = -t27*(p_15*t29 - p_17*t6)
 
 
-def state_matrices(p):
+def state_matrices(p, *, out=None):
     """Solved state-space matrices x' = A x + B u of the perturbation model.
 
     Parameters
@@ -210,6 +237,9 @@ def state_matrices(p):
         Order: CL, CD, Cm, CL_u, CL_alpha, CL_alphadot, CL_q, CL_de, CD_u, CD_alpha,
         CD_alphadot, CD_q, CD_de, Cm_u, Cm_alpha, Cm_alphadot, Cm_q, Cm_de, CTx, CTx_u,
         CTz, CTz_u, CmT, CmT_u, CmT_alpha, m, g, Iyy, S, cbar, rho, V, alpha, gamma.
+    out : tuple of ndarray, optional
+        Arrays to write the results into and return (no allocation): C-contiguous,
+        writable, float64 (complex128 for complex inputs), of the shapes below.
 
     Returns
     -------
@@ -230,8 +260,11 @@ def state_matrices(p):
     p = _argument(p, "p", 34)
     batch = _batch({ "p": p })
     dtype = _dtype(p)
-    A = np.zeros(batch + (4, 4,), dtype=dtype)
-    B = np.zeros(batch + (4, 1,), dtype=dtype)
+    if out is None:
+        A = np.zeros(batch + (4, 4,), dtype=dtype)
+        B = np.zeros(batch + (4, 1,), dtype=dtype)
+    else:
+        A, B = _outputs(out, "state_matrices", batch, dtype, (((4, 4,), True), ((4, 1,), True), ))
     if not batch:
         _state_matrices_kernel(p, A.reshape(16), B.reshape(4))
     else:
@@ -421,7 +454,7 @@ def _transfer_function_coefficients_kernel(p, num_u_delta_e, den_u_delta_e, num_
     den_theta_delta_e[4] = t92
 
 
-def _transfer_function_coefficients(p):
+def _transfer_function_coefficients(p, *, out=None):
     """Numerator and denominator coefficients (highest power first) of the transfer functions.
 
     Parameters
@@ -431,6 +464,9 @@ def _transfer_function_coefficients(p):
         Order: CL, CD, Cm, CL_u, CL_alpha, CL_alphadot, CL_q, CL_de, CD_u, CD_alpha,
         CD_alphadot, CD_q, CD_de, Cm_u, Cm_alpha, Cm_alphadot, Cm_q, Cm_de, CTx, CTx_u,
         CTz, CTz_u, CmT, CmT_u, CmT_alpha, m, g, Iyy, S, cbar, rho, V, alpha, gamma.
+    out : tuple of ndarray, optional
+        Arrays to write the results into and return (no allocation): C-contiguous,
+        writable, float64 (complex128 for complex inputs), of the shapes below.
 
     Returns
     -------
@@ -455,14 +491,17 @@ def _transfer_function_coefficients(p):
     p = _argument(p, "p", 34)
     batch = _batch({ "p": p })
     dtype = _dtype(p)
-    num_u_delta_e = np.empty(batch + (4,), dtype=dtype)
-    den_u_delta_e = np.empty(batch + (5,), dtype=dtype)
-    num_alpha_delta_e = np.empty(batch + (4,), dtype=dtype)
-    den_alpha_delta_e = np.empty(batch + (5,), dtype=dtype)
-    num_q_delta_e = np.zeros(batch + (4,), dtype=dtype)
-    den_q_delta_e = np.empty(batch + (5,), dtype=dtype)
-    num_theta_delta_e = np.zeros(batch + (4,), dtype=dtype)
-    den_theta_delta_e = np.empty(batch + (5,), dtype=dtype)
+    if out is None:
+        num_u_delta_e = np.empty(batch + (4,), dtype=dtype)
+        den_u_delta_e = np.empty(batch + (5,), dtype=dtype)
+        num_alpha_delta_e = np.empty(batch + (4,), dtype=dtype)
+        den_alpha_delta_e = np.empty(batch + (5,), dtype=dtype)
+        num_q_delta_e = np.zeros(batch + (4,), dtype=dtype)
+        den_q_delta_e = np.empty(batch + (5,), dtype=dtype)
+        num_theta_delta_e = np.zeros(batch + (4,), dtype=dtype)
+        den_theta_delta_e = np.empty(batch + (5,), dtype=dtype)
+    else:
+        num_u_delta_e, den_u_delta_e, num_alpha_delta_e, den_alpha_delta_e, num_q_delta_e, den_q_delta_e, num_theta_delta_e, den_theta_delta_e = _outputs(out, "transfer_function_coefficients", batch, dtype, (((4,), False), ((5,), False), ((4,), False), ((5,), False), ((4,), True), ((5,), False), ((4,), True), ((5,), False), ))
     if not batch:
         _transfer_function_coefficients_kernel(p, num_u_delta_e.reshape(4), den_u_delta_e.reshape(5), num_alpha_delta_e.reshape(4), den_alpha_delta_e.reshape(5), num_q_delta_e.reshape(4), den_q_delta_e.reshape(5), num_theta_delta_e.reshape(4), den_theta_delta_e.reshape(5))
     else:

@@ -153,6 +153,33 @@ def _dtype(*arrays):
     return np.complex128 if any(a.dtype.kind == "c" for a in arrays) else np.float64
 
 
+def _outputs(out, function, batch, dtype, layout):
+    """The arrays given as ``out=``, checked against the result shapes and dtype; those with
+    constant zero entries are zeroed (the kernels write only the other entries)."""
+    if isinstance(out, np.ndarray):
+        out = (out,)
+    if not isinstance(out, tuple | list) or len(out) != len(layout):
+        expected = "an array" if len(layout) == 1 else f"a tuple of {len(layout)} arrays"
+        found = type(out).__name__
+        if isinstance(out, tuple | list):
+            found += f" of {len(out)}"
+        raise TypeError(f"{function}: out must be {expected}, one per result, found {found}")
+    for k, (a, (shape, zero)) in enumerate(zip(out, layout, strict=True)):
+        want = batch + shape
+        if (not isinstance(a, np.ndarray) or a.shape != want or a.dtype != dtype
+                or not a.flags.c_contiguous or not a.flags.writeable):
+            found = (f"a {a.dtype} array of shape {a.shape}" if isinstance(a, np.ndarray)
+                     else f"a {type(a).__name__}")
+            raise ValueError(
+                f"{function}: out[{k}] must be a writable C-contiguous {np.dtype(dtype).name} "
+                f"array of shape {want}, found {found}; allocate it with "
+                f"np.empty({want}, dtype=np.{np.dtype(dtype).name})"
+            )
+        if zero:
+            a[...] = 0
+    return tuple(out)
+
+
 def _batch(arrays):
     n, where = None, None
     batched = False
@@ -353,7 +380,7 @@ def _state_derivative_kernel(x, u, p, f):
     f[11] = -x_0*t45 + x_1*t50 + x_2*t53
 
 
-def state_derivative(x, u, p):
+def state_derivative(x, u, p, *, out=None):
     """State derivative x' = f(x, u, p).
 
     Parameters
@@ -372,6 +399,9 @@ def state_derivative(x, u, p):
         Cl_dr, Cn_beta, Cn_betadot, Cn_p, Cn_r, Cn_da, Cn_dr, CTx, CTx_u, CTz, CTz_u,
         CmT, CmT_u, CmT_alpha, ClT_beta, CnT_beta, m, g, Ixx, Iyy, Izz, Ixz, S, b, cbar,
         rho, V, alpha, gamma.
+    out : ndarray, optional
+        Arrays to write the result into and return (no allocation): C-contiguous,
+        writable, float64 (complex128 for complex inputs), of the shape below.
 
     Returns
     -------
@@ -392,7 +422,10 @@ def state_derivative(x, u, p):
     p = _argument(p, "p", 58)
     batch = _batch({ "x": x, "u": u, "p": p })
     dtype = _dtype(x, u, p)
-    f = np.empty(batch + (12,), dtype=dtype)
+    if out is None:
+        f = np.empty(batch + (12,), dtype=dtype)
+    else:
+        f, = _outputs(out, "state_derivative", batch, dtype, (((12,), False), ))
     if not batch:
         _state_derivative_kernel(x, u, p, f.reshape(12))
     else:
@@ -1196,7 +1229,7 @@ def _jacobians_kernel(x, u, p, f, dfdx, dfdu):
     dfdu[23] = t293*t411
 
 
-def jacobians(x, u, p):
+def jacobians(x, u, p, *, out=None):
     """State derivative and its Jacobians (f, df/dx, df/du).
 
     Parameters
@@ -1215,6 +1248,9 @@ def jacobians(x, u, p):
         Cl_dr, Cn_beta, Cn_betadot, Cn_p, Cn_r, Cn_da, Cn_dr, CTx, CTx_u, CTz, CTz_u,
         CmT, CmT_u, CmT_alpha, ClT_beta, CnT_beta, m, g, Ixx, Iyy, Izz, Ixz, S, b, cbar,
         rho, V, alpha, gamma.
+    out : tuple of ndarray, optional
+        Arrays to write the results into and return (no allocation): C-contiguous,
+        writable, float64 (complex128 for complex inputs), of the shapes below.
 
     Returns
     -------
@@ -1236,9 +1272,12 @@ def jacobians(x, u, p):
     p = _argument(p, "p", 58)
     batch = _batch({ "x": x, "u": u, "p": p })
     dtype = _dtype(x, u, p)
-    f = np.empty(batch + (12,), dtype=dtype)
-    dfdx = np.zeros(batch + (12, 12,), dtype=dtype)
-    dfdu = np.zeros(batch + (12, 4,), dtype=dtype)
+    if out is None:
+        f = np.empty(batch + (12,), dtype=dtype)
+        dfdx = np.zeros(batch + (12, 12,), dtype=dtype)
+        dfdu = np.zeros(batch + (12, 4,), dtype=dtype)
+    else:
+        f, dfdx, dfdu = _outputs(out, "jacobians", batch, dtype, (((12,), False), ((12, 12,), True), ((12, 4,), True), ))
     if not batch:
         _jacobians_kernel(x, u, p, f.reshape(12), dfdx.reshape(144), dfdu.reshape(48))
     else:

@@ -804,3 +804,28 @@ def test_generate_runs_unpicklable_builders_in_this_process_and_names_a_failing_
         build_and_render([damped_pendulum, _broken_builder], progress=lambda s: None, jobs=2)
     with pytest.raises(TypeError, match="model builder '_not_a_spec' gave a int, expected"):
         build_and_render([_not_a_spec], progress=lambda s: None, jobs=1)
+
+
+def test_results_are_written_into_given_arrays(numpy_modules, compiled, rng):
+    """``out=`` fills the caller's arrays (also the constant-zero entries, for a reused
+    array) and returns them; NumPy and C agree; a wrong array is an error naming out[k]."""
+    x, u, p = rng.uniform(0.5, 1.5, (7, 2)), rng.uniform(0.5, 1.5, (7, 1)), rng.uniform(
+        0.5, 1.5, 4)
+    for mod in (numpy_modules["damped_pendulum"], compiled["damped_pendulum"]):
+        want = mod.jacobians(x, u, p)
+        out = tuple(np.full(w.shape, np.nan) for w in want)
+        got = mod.jacobians(x, u, p, out=out)
+        assert all(g is o for g, o in zip(got, out, strict=True))
+        for g, w in zip(got, want, strict=True):
+            np.testing.assert_allclose(g, w, rtol=1e-12, atol=1e-12)
+        one = mod.state_derivative(x[0], u[0], p, out=np.empty(2))
+        np.testing.assert_allclose(one, want[0][0], rtol=1e-12)
+        with pytest.raises(ValueError, match=r"out\[1\] must be a writable C-contiguous "
+                           r"float64 array of shape \(7, 2, 2\), found a float64 array of "
+                           r"shape \(7, 2\)"):
+            mod.jacobians(x, u, p, out=(out[0], out[0], out[2]))
+        with pytest.raises(ValueError, match=r"out\[0\] must be a writable C-contiguous"):
+            mod.jacobians(x, u, p, out=(out[0][:, ::-1], out[1], out[2]))
+        with pytest.raises(TypeError, match="out must be a tuple of 3 arrays, one per "
+                           "result, found tuple of 2"):
+            mod.jacobians(x, u, p, out=out[:2])
