@@ -470,12 +470,18 @@ def main(argv=None):
                 f_c = getattr(cmod, fn.name)
                 py_c = best(lambda f_c=f_c, one=one: f_c(*one), args.repeat, 20000)
                 py_c_batch = best(lambda f_c=f_c, big=big: f_c(*big), args.repeat)
+                outs = tuple(np.empty((args.n, *o.shape)) for o in fn.outputs)
+                outs = outs[0] if len(outs) == 1 else outs
+                py_c_out = best(lambda f_c=f_c, big=big, outs=outs: f_c(*big, out=outs),
+                                args.repeat)
+                del outs
                 del big
                 rows.append(dict(name=f"{spec.name}.{fn.name}", np_one=np_one,
                                  np_batch=np_batch, lam_one=lam_one, lam_batch=lam_batch,
                                  lam_stacked=lam_st,
                                  c=c, c_native=c_native, calls=calls, fp=fp, py_c=py_c,
-                                 py_c_batch=py_c_batch, backend=cmod.BACKEND))
+                                 py_c_batch=py_c_batch, py_c_out=py_c_out,
+                                 backend=cmod.BACKEND))
     print("## Generation\n")
     print(f"Building the specs: {fmt_time(t_specs)} (one process)\n")
     if t_cold is not None:
@@ -506,13 +512,14 @@ def main(argv=None):
               f"{ratio(r['np_batch'], r['lam_stacked'])} |")
     print("\n## C (portable flags) and the compiled call from Python\n")
     print("| function | C 1 call | C batch / point | memcpy of the same bytes / point | "
-          "batch / copy | Python→C 1 call | Python→C batch / point |")
-    print("|---|---|---|---|---|---|---|")
+          "batch / copy | Python→C 1 call | Python→C batch / point | the same with out= |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         c = r["c"]
         print(f"| {r['name']} | {fmt_time(c['single'])} | {per_point(c['batch'])} | "
               f"{per_point(c['copy'])} | {c['batch'] / c['copy']:.2f} | "
-              f"{fmt_time(r['py_c'])} ({r['backend']}) | {per_point(r['py_c_batch'])} |")
+              f"{fmt_time(r['py_c'])} ({r['backend']}) | {per_point(r['py_c_batch'])} | "
+              f"{per_point(r['py_c_out'])} |")
     with tempfile.TemporaryDirectory() as tmp:
         costs = libm_costs(tmp, C_FLAGS)
         hz = clock_hz(tmp)
