@@ -298,8 +298,8 @@ int main(void)
 {
     double best = 1e30, t;
     unsigned long x = 1;
-    long i, r, count = 200000000L;
-    for (r = 0; r < 5; ++r) {
+    long i, r, count = 50000000L;
+    for (r = 0; r < 10; ++r) {
         t = now();
         for (i = 0; i < count; ++i) {
             __asm__ volatile("add $1, %0" : "+r"(x));
@@ -319,7 +319,10 @@ FP_INSTRUCTION = re.compile(
 
 
 def clock_hz(workdir):
-    """Core clock measured with a dependent chain of integer adds (x86-64 only), or None."""
+    """Core clock measured with a dependent chain of integer adds (x86-64 only), or None.
+
+    The best of ten short runs; :func:`main` measures it at its start and again before the
+    floors table and keeps the higher (a shared machine may run slower for a while)."""
     d = Path(workdir)
     (d / "clock.c").write_text(CLOCK_DRIVER)
     try:
@@ -425,6 +428,8 @@ def main(argv=None):
     print(f"# derive codegen benchmark\n\nfactory: `{fname}`, N = {args.n}, "
           f"{os.cpu_count()} cores, numpy {np.__version__}, sympy {sympy.__version__}, "
           f"C flags `{' '.join(C_FLAGS)}`\n")
+    with tempfile.TemporaryDirectory() as tmp:
+        hz_start = clock_hz(tmp)
     t_cold = cold_generate() if fname == "derive.models.model_specs" else None
     t0 = time.perf_counter()
     specs = list(factory())
@@ -522,7 +527,7 @@ def main(argv=None):
               f"{per_point(r['py_c_out'])} |")
     with tempfile.TemporaryDirectory() as tmp:
         costs = libm_costs(tmp, C_FLAGS)
-        hz = clock_hz(tmp)
+        hz = max((h for h in (hz_start, clock_hz(tmp)) if h), default=None)
     print("\n## Floors: the C math library calls and the memory traffic of a batch\n")
     print("Per call on this machine: " + ", ".join(
         f"{k} {fmt_time(v)}" for k, v in sorted(costs.items())) + ".\n")
