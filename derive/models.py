@@ -223,11 +223,9 @@ def model_spec_groups() -> list:
 
 def model_specs() -> list:
     """The model specifications of every checked-in generated module."""
-    out = []
-    for build in model_spec_groups():
-        built = build()
-        out.extend(built if isinstance(built, list | tuple) else [built])
-    return out
+    from derive.codegen.cli import built_specs
+
+    return [spec for build in model_spec_groups() for spec in built_specs(build)]
 
 
 def _dimensional_spec():

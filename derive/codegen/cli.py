@@ -23,21 +23,17 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 __all__ = ["run_generate", "add_generate_parser", "DEFAULT_OUT", "build_and_render",
-           "default_jobs", "worker_count"]
+           "built_specs", "default_jobs", "worker_count"]
 
 #: Default output folder: ``<repo>/generated``.
 DEFAULT_OUT = Path(__file__).resolve().parents[2] / "generated"
 
 
-def _build_and_render(item):
-    """Worker of :func:`build_and_render`: build a group of models (``item`` is a ModelSpec
-    or a callable returning one or a list of them) and render them.
-
-    Returns (build seconds, [(name, files, render seconds), ...])."""
-    from derive.codegen.render import render
+def built_specs(item) -> list:
+    """The models of one item of :func:`build_and_render`: a ModelSpec, or a builder
+    (callable) returning a ModelSpec or a list of them, called here."""
     from derive.codegen.spec import ModelSpec
 
-    start = time.perf_counter()
     built = item() if callable(item) else item
     specs = [built] if isinstance(built, ModelSpec) else list(built)
     for spec in specs:
@@ -46,6 +42,17 @@ def _build_and_render(item):
                 f"model builder {_label(item)} gave a {type(spec).__name__}, expected a "
                 "ModelSpec or a list of them"
             )
+    return specs
+
+
+def _build_and_render(item):
+    """Worker of :func:`build_and_render`: build one item's models and render them.
+
+    Returns (build seconds, [(name, files, render seconds), ...])."""
+    from derive.codegen.render import render
+
+    start = time.perf_counter()
+    specs = built_specs(item)
     t_build = time.perf_counter() - start
     out = []
     for spec in specs:
@@ -136,7 +143,14 @@ def build_and_render(items, progress=print, jobs: int | None = None) -> dict[str
     if workers == 1:
         for k, item in enumerate(items):
             report(k, _build_and_render(item))
-        return _merge([r for k in range(len(items)) for r in done[k]])
+    else:
+        _run_in_workers(items, workers, report)
+    return _merge([r for k in range(len(items)) for r in done[k]])
+
+
+def _run_in_workers(items, workers, report):
+    """Run :func:`_build_and_render` on every item in a process pool; ``report(k, result)``
+    as each finishes. A failure names its item and cancels the items not yet started."""
     # fork on Linux before Python 3.12: the workers inherit the imported engine (no
     # re-import); later Pythons warn about forking a threaded process, so forkserver
     method = "fork" if sys.version_info < (3, 12) else "forkserver"
@@ -158,7 +172,6 @@ def build_and_render(items, progress=print, jobs: int | None = None) -> dict[str
             report(k, result)
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
-    return _merge([r for k in range(len(items)) for r in done[k]])
 
 
 def run_generate(specs_factory, out_dir=None, check: bool = False, progress=print,

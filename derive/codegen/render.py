@@ -274,16 +274,17 @@ def render(spec: ModelSpec, *, cse: bool = True) -> dict[str, str]:
     tf_context = None
     if tf is not None:
         tf_context = {"function": _function_context(spec, tf[0], cse), "keys": tf[1]}
-    _check_header_macros(spec.name, [_argument_context(a) for a in spec.arguments],
-                         functions + ([tf_context["function"]] if tf_context else []))
+    arguments = [_argument_context(a) for a in spec.arguments]
+    all_functions = functions + ([tf_context["function"]] if tf_context else [])
+    _check_header_macros(spec.name, arguments, all_functions)
     context = {
         "model": spec.name,
         "MODEL": spec.name.upper(),
         "doc": spec.doc.strip(),
         "summary": (spec.doc.strip().splitlines() or [spec.name])[0],
-        "arguments": [_argument_context(a) for a in spec.arguments],
+        "arguments": arguments,
         "functions": functions,
-        "all_functions": functions + ([tf_context["function"]] if tf_context else []),
+        "all_functions": all_functions,
         "transfer": tf_context,
         "states": list(spec.state_names),
         "inputs": list(spec.input_names),
