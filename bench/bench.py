@@ -244,22 +244,21 @@ int main(void)
 }
 """
 
-LIBM_FUNCTIONS = {sympy.sin: "sin", sympy.cos: "cos", sympy.tan: "tan", sympy.atan2: "atan2",
-                  sympy.atan: "atan", sympy.asin: "asin", sympy.exp: "exp", sympy.log: "log"}
+LIBM_NAMES = ("sin", "cos", "tan", "atan2", "atan", "asin", "exp", "log", "sqrt")
+_CALL = re.compile(r"\b(" + "|".join(LIBM_NAMES) + r")\(")
 
 
-def libm_calls(fn):
-    """Calls of the C math library in the lowered program (sin and cos of one argument
-    count as one ``sincos``, as GCC merges them)."""
-    prog = lower(fn)
-    exprs = [e for _, e in prog.assignments] + [e for o in prog.outputs for e in o]
+def libm_calls(c_source, fn):
+    """Calls of the C math library in the generated ``<fn>_point`` (distinct calls; sin and
+    cos of one argument count as one ``sincos``, as GCC merges them)."""
+    body = c_source.split(f" {fn.name}_point(", 1)[1].split("\n}\n", 1)[0]
     calls = set()
-    for e in exprs:
-        for a in sympy.preorder_traversal(e):
-            if type(a) in LIBM_FUNCTIONS:
-                calls.add((LIBM_FUNCTIONS[type(a)], a.args))
-            elif a.is_Pow and a.exp in (sympy.S.Half, -sympy.S.Half):
-                calls.add(("sqrt", (a.base,)))
+    for m in _CALL.finditer(body):
+        depth, k = 1, m.end()
+        while depth:
+            depth += {"(": 1, ")": -1}.get(body[k], 0)
+            k += 1
+        calls.add((m.group(1), body[m.end():k - 1]))
     counts = {}
     for kind, arg in calls:
         if kind == "cos" and ("sin", arg) in calls:
@@ -469,7 +468,7 @@ def main(argv=None):
                 lam_st = best(lambda lam=lam_stacked, cols=cols: lam(*cols), args.repeat)
                 c = c_timings(spec, fn, files, args.n, args.calls, tmp)
                 c_native = c_timings(spec, fn, files, args.n, args.calls, tmp, NATIVE_FLAGS)
-                calls = libm_calls(fn)
+                calls = libm_calls(files[f"c/{spec.name}.c"], fn)
                 fp = (fp_instructions(spec, fn, files, tmp, C_FLAGS),
                       fp_instructions(spec, fn, files, tmp, NATIVE_FLAGS))
                 f_c = getattr(cmod, fn.name)

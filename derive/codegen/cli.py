@@ -118,7 +118,7 @@ def build_and_render(items, progress=print, jobs: int | None = None) -> dict[str
         in worker processes they must be picklable (module-level functions); otherwise
         everything runs in this process (:func:`worker_count`).
     progress : callable
-        Receives one line per model as it is finished.
+        Receives a line on the processes used, then lines per model as it is finished.
     jobs : int, optional
         Worker processes (default :func:`default_jobs`); 1 works in this process. The files
         do not depend on it: rendering is deterministic.
@@ -130,6 +130,8 @@ def build_and_render(items, progress=print, jobs: int | None = None) -> dict[str
     """
     items = list(items)
     workers = worker_count(items, jobs)
+    progress(f"building and rendering {len(items)} model group(s) with {workers} "
+             "process(es) ...")
     done = {}
 
     def report(k, result):
@@ -214,8 +216,6 @@ def run_generate(specs_factory, out_dir=None, check: bool = False, progress=prin
     out = Path(out_dir) if out_dir is not None else DEFAULT_OUT
     start = time.perf_counter()
     items = list(specs_factory())
-    progress(f"building and rendering {len(items)} model group(s) with "
-             f"{worker_count(items, jobs)} process(es) ...")
     files = build_and_render(items, progress, jobs)
     progress(f"built and rendered in {time.perf_counter() - start:.1f} s")
     if check:
