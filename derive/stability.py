@@ -211,7 +211,10 @@ def routh_hurwitz_conditions(coeffs: Sequence) -> list[sp.Basic]:
     Returns
     -------
     list of SymPy relationals
-        Strict inequalities ``expr > 0``; numeric ones evaluate to ``true``/``false``.
+        Strict inequalities ``expr > 0``; numeric ones evaluate to ``true``/``false``, the
+        others stay unevaluated (``V > 0`` stays although ``V`` is positive: assumption
+        queries on the thousands of terms of the lateral Routh discriminant are slow).
+        The minors come from :func:`hurwitz_minors` (in the polynomial ring).
 
     Examples
     --------
@@ -226,12 +229,13 @@ def routh_hurwitz_conditions(coeffs: Sequence) -> list[sp.Basic]:
     """
     c = _coeffs(coeffs)
     n = len(c) - 1
-    conds: list[sp.Basic] = []
-    if c[0] != 1:
-        conds.append(sp.StrictGreaterThan(c[0], 0))
-    conds += [sp.StrictGreaterThan(x, 0) for x in c[1:]]
     minors = hurwitz_minors(c, range(n - 1, 1, -2))
-    return conds + [sp.StrictGreaterThan(m, 0) for m in minors]
+    return [_positive(x) for x in (c if c[0] != 1 else c[1:])] + [_positive(m) for m in minors]
+
+
+def _positive(e: sp.Expr):
+    """``e > 0``; evaluated only for numbers (assumption queries on huge sums are slow)."""
+    return sp.StrictGreaterThan(e, 0, evaluate=bool(e.is_number))
 
 
 def is_hurwitz(coeffs: Sequence[float], rtol: float = 1e-12) -> bool:

@@ -49,7 +49,7 @@ import numpy as np
 import sympy as sp
 from sympy.polys.polyerrors import ExactQuotientFailed
 
-from derive.stability import _atom_map, _det, hurwitz_minors
+from derive.stability import _atom_map, _det, routh_hurwitz_conditions
 
 __all__ = [
     "INPUT_TAGS",
@@ -727,9 +727,8 @@ class StabilityConditions:
         ``det(sE − A)`` (rows cleared of denominators) with roots at the origin removed,
         highest power first; polynomial in the stability parameters.
     conditions : list of relationals
-        Those of :func:`derive.stability.routh_hurwitz_conditions` (computed by
-        :func:`lienard_chipart_conditions`); the first one is ``det E > 0`` unless ``det E``
-        is the number 1.
+        Those of :func:`derive.stability.routh_hurwitz_conditions`; the first one is
+        ``det E > 0`` unless ``det E`` is the number 1.
     zero_roots : int
         Structural roots at ``s = 0`` removed (1 for the heading of ``lateral_with_heading``:
         semistable, Section 7.4.1).
@@ -769,38 +768,13 @@ def stability_conditions(model) -> StabilityConditions:
     while len(poly) > 2 and poly[-1] == 0:
         poly.pop()
         z += 1
-    return StabilityConditions(model.name, tuple(poly), lienard_chipart_conditions(poly), z)
+    return StabilityConditions(model.name, tuple(poly), routh_hurwitz_conditions(poly), z)
 
 
-def lienard_chipart_conditions(coeffs: Sequence) -> list:
-    """:func:`derive.stability.routh_hurwitz_conditions`, with the Hurwitz minors in the ring.
-
-    Same conditions in the same order (leading coefficient if it is not 1, every other
-    coefficient, then ``Δ_{n−1}, Δ_{n−3}, …``), but the minors of
-    :func:`derive.stability.hurwitz_matrix` are expanded in the polynomial ring of the
-    parameters: seconds instead of minutes for the lateral quartic, whose Routh discriminant
-    has thousands of terms. Relationals are evaluated only when the expression is a number
-    (``V > 0`` stays unevaluated although ``V`` is positive).
-
-    Examples
-    --------
-    >>> E, F, G, H = sp.symbols("E F G H")
-    >>> lienard_chipart_conditions([1, E, F, G, H])
-    [E > 0, F > 0, G > 0, H > 0, -E**2*H + E*F*G - G**2 > 0]
-    """
-    c = [sp.sympify(x) for x in coeffs]
-    n = len(c) - 1
-    minors = hurwitz_minors(c, range(n - 1, 1, -2))  # validates the coefficients
-    conds: list = []
-    if c[0] != 1:
-        conds.append(_positive(c[0]))
-    conds += [_positive(x) for x in c[1:]]
-    return conds + [_positive(m) for m in minors]
-
-
-def _positive(e: sp.Expr):
-    """``e > 0``; evaluated only for numbers (assumption queries on huge sums are slow)."""
-    return sp.StrictGreaterThan(e, 0, evaluate=bool(e.is_number))
+#: The Liénard–Chipart conditions: :func:`derive.stability.routh_hurwitz_conditions` (one
+#: implementation; the Hurwitz minors are expanded in the polynomial ring of the
+#: parameters, seconds instead of minutes for the lateral quartic).
+lienard_chipart_conditions = routh_hurwitz_conditions
 
 
 def short_period_model(model):
