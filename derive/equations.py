@@ -669,10 +669,8 @@ def staged_explicit(
         program += [(syms[k], col[k]) for k in range(6) if col[k] != 0]
         response.append(syms)
     Fa, Fb = response
-    air = _air_rates(setup, funcs)
-    Ja = air.jacobian(rates[:3]).applyfunc(lambda e: hold(sp.simplify(e)))
-    if Ja.has(*rates):
-        raise ValueError("staged_explicit: the air-rate relations are not linear in U', V', W'")
+    # (α', β') = Ja (U', V', W'): Ja is the gradient of α, β in U, V, W (the intermediates)
+    Ja = sp.Matrix([[intermediates[z][w] for w in (U, V, W)] for z in (al, be)])
     G = Ja * sp.Matrix(f0[:3])
     M2 = sp.eye(2) - Ja * sp.Matrix([[Fa[k], Fb[k]] for k in range(3)])
     ads, bds = sp.Symbol("_alphadot", real=True), sp.Symbol("_betadot", real=True)
