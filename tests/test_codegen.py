@@ -557,6 +557,42 @@ def test_check_reports_stale_missing_and_extra_files_with_a_diff(rendered, tmp_p
     assert check(files, tmp_path) == (True, "")
 
 
+def test_write_leaves_generated_files_of_other_folders_alone(rendered, tmp_path):
+    """``derive generate --out ~/src`` must not delete another checkout's generated/ (or a
+    venv's files) that happen to carry the header: the writer owns only its layout folders."""
+    files = rendered["mass_spring_damper"]
+    other = tmp_path / "checkout" / "generated"
+    write(rendered["damped_pendulum"], other)
+    before = sorted(p.relative_to(tmp_path).as_posix() for p in other.rglob("*") if p.is_file())
+    assert len(before) == 3
+    write(files, tmp_path)
+    after = sorted(p.relative_to(tmp_path).as_posix() for p in other.rglob("*") if p.is_file())
+    assert after == before
+    assert check(files, tmp_path) == (True, "")
+    stale = tmp_path / "c" / "damped_pendulum.c"  # in a layout folder: owned, stale
+    stale.write_text((other / "c" / "damped_pendulum.c").read_text())
+    ok, diff = check(files, tmp_path)
+    assert not ok and "extra file c/damped_pendulum.c" in diff and "checkout" not in diff
+    write(files, tmp_path)
+    assert not stale.exists() and (other / "c" / "damped_pendulum.c").exists()
+
+
+def test_check_of_another_folder_names_the_command_with_out(tmp_path, capsys):
+    code = run_generate(lambda: [mass_spring_damper()], tmp_path, check=True,
+                        progress=lambda s: None)
+    assert code == 1
+    assert f"run `derive generate --out {tmp_path}`" in capsys.readouterr().out
+
+
+def test_unwritable_output_folder_is_a_clear_error(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder\n")
+    code = run_generate(lambda: [mass_spring_damper()], blocker / "out", progress=lambda s: None)
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "cannot write" in err and str(blocker) in err and "--out DIR" in err
+
+
 def test_write_refuses_text_without_the_header(tmp_path):
     with pytest.raises(ValueError, match="header"):
         write({"x.py": "print(1)\n"}, tmp_path)

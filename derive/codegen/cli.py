@@ -199,7 +199,8 @@ def run_generate(specs_factory, out_dir=None, check: bool = False, progress=prin
     Returns
     -------
     int
-        0 when written (or up to date with ``check``), 1 when ``check`` found differences.
+        0 when written (or up to date with ``check``), 1 when ``check`` found differences,
+        2 when the output folder cannot be written (the message names it).
 
     Examples
     --------
@@ -210,8 +211,8 @@ def run_generate(specs_factory, out_dir=None, check: bool = False, progress=prin
     ...     run_generate(lambda: [mass_spring_damper()], d, check=True, progress=lambda s: None)
     (0, 0)
     """
+    from derive.codegen.writer import REGENERATE_COMMAND, write
     from derive.codegen.writer import check as check_files
-    from derive.codegen.writer import write
 
     out = Path(out_dir) if out_dir is not None else DEFAULT_OUT
     start = time.perf_counter()
@@ -219,13 +220,20 @@ def run_generate(specs_factory, out_dir=None, check: bool = False, progress=prin
     files = build_and_render(items, progress, jobs)
     progress(f"built and rendered in {time.perf_counter() - start:.1f} s")
     if check:
-        ok, diff = check_files(files, out)
+        command = REGENERATE_COMMAND if out_dir is None else f"{REGENERATE_COMMAND} --out {out}"
+        ok, diff = check_files(files, out, command)
         if ok:
             progress(f"{out} is up to date ({len(files)} files)")
             return 0
         sys.stdout.write(diff)
         return 1
-    paths = write(files, out)
+    try:
+        paths = write(files, out)
+    except OSError as exc:
+        where = exc.filename or out
+        print(f"derive generate: cannot write {where}: {exc.strerror or exc}; choose a "
+              "writable folder with --out DIR", file=sys.stderr)
+        return 2
     progress(f"wrote {len(paths)} files under {out} in {time.perf_counter() - start:.1f} s")
     return 0
 
