@@ -181,9 +181,9 @@ def test_boeing747_jacobian_at_trim_has_the_eigenvalues_of_the_generated_linear_
 @pytest.mark.parametrize("gamma", GAMMAS.values(), ids=GAMMAS.keys())
 @pytest.mark.parametrize("name", CONSTANT_THRUST)
 def test_linear_model_X_alpha_misses_weight_lift_mismatch_and_thrust_line_rotation(name, gamma):
-    """The generated linear model writes the gravity term of X_alpha as pd S CL/m (exact only
-    if CL = W cos(gamma)/(pd S)) and, with CTx = 0, knows no thrust; at the true trim
-    d(airspeed')/d(alpha) has g cos(gamma) - T sin(alpha)/m instead."""
+    """X_alpha = (L - dD/dalpha)/m in the frozen stability frame (the lift rotates into its x
+    axis). The generated linear model takes the file's lift pd S CL; at the true trim the lift
+    is W cos(gamma) - T sin(alpha) (the thrust carries the rest, and does not rotate)."""
     ac = load_aircraft(name)
     t = trim(ac, gamma=gamma)
     A, _ = t.perturbation_jacobians()
@@ -242,7 +242,8 @@ def test_newton_that_runs_out_of_iterations_reports_residual_and_fix():
 
 def test_steep_descent_needing_negative_thrust_is_refused_unless_allowed():
     gamma = math.radians(-10.0)  # Navion: W sin(10 deg) = 478 lbf > drag 336 lbf
-    with pytest.raises(UnphysicalTrimError, match=r"total thrust along the body x axis = -\d+.*allow_negative_thrust") as e:
+    negative = r"total thrust along the body x axis = -\d+.*allow_negative_thrust"
+    with pytest.raises(UnphysicalTrimError, match=negative) as e:
         trim("navion_sea_level", gamma=gamma)
     assert e.value.quantity == "thrust" and e.value.value < -100
     t = trim("navion_sea_level", gamma=gamma, allow_negative_thrust=True)
