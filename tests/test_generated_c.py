@@ -188,7 +188,9 @@ def declared_parameters(module, function):
             + [f"double *{o}" for o, _ in sig["outputs"]])  # fmt: skip
 
 
-def test_every_checked_in_c_source_belongs_to_a_tested_model():
+def test_every_checked_in_generated_model_is_tested_here():
+    numpy_files = {p.stem for p in (REPO / "generated").glob("*.py")} - {"__init__"}
+    assert sorted(numpy_files) == sorted(MODELS)
     assert sorted(p.stem for p in C_DIR.glob("*.c")) == sorted(MODELS)
     assert sorted(p.stem for p in C_DIR.glob("*.h")) == sorted(MODELS)
 
@@ -288,11 +290,11 @@ def driver_source(model):
         body += ["    for (i = 0; i < n; ++i) {"]
         body += [f"        double *{a}_i = copy_point({a}, i, {s});" for a, s in args]
         body += [f"        double *{o}_i = nan_array({s});" for o, s in outs]
-        body += [f"        {model}_{fn}({', '.join(n + '_i' for n in names)});"]
+        body += [f"        {model}_{fn}({', '.join(v + '_i' for v in names)});"]
         body += [f"        print_array({o}_i, {s});" for o, s in outs]
-        body += [f"        free({n}_i);" for n in names]
+        body += [f"        free({v}_i);" for v in names]
         body += ["    }"]
-        body += [f"    free({n});" for n in names]
+        body += [f"    free({v});" for v in names]
         body += ["}", ""]
         lines += body
         calls.append(f"    check_{fn}(n);")
@@ -350,6 +352,9 @@ def test_c_point_and_batch_functions_run_clean_under_sanitizers_and_agree_with_n
     module = numpy_module(model)
     results = parse_driver_output(model, run.stdout)
     assert list(results) == list(module.SIGNATURES)
+    # the driver called every function the header declares
+    assert set(prototypes(model)) == {f"{model}_{fn}{kind}" for fn in results
+                                      for kind in ("", "_batch")}  # fmt: skip
     for fn, (batch, point) in results.items():
         want = call(module, fn, args)
         for name, b, pt, w in zip(output_names(module, fn), batch, point, want, strict=True):
@@ -393,8 +398,9 @@ def test_compiled_c_equals_numpy_at_single_points_and_in_batches_of_1000(model, 
             for name, g, w in zip(output_names(module, fn), call(cmod, fn, point),
                                   call(module, fn, point), strict=True):  # fmt: skip
                 assert_close(g, w, batched=False, what=f"{model}.{fn} -> {name}, point {i}")
-                assert_close(g, want[output_names(module, fn).index(name)][i], batched=False,
-                             what=f"{model}.{fn} -> {name}, point {i} against batch row")
+                # a point call computes exactly what its row of the batch holds
+                np.testing.assert_array_equal(g, got[output_names(module, fn).index(name)][i],
+                                              err_msg=f"{model}.{fn} -> {name}, row {i}")
 
 
 def test_compiled_rigid_body_broadcasts_one_aircraft_over_many_flight_states(compiled):
