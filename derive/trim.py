@@ -357,6 +357,11 @@ def trim(
     V = float(ac.V if V is None else V)
     gamma = float(ac.gamma if gamma is None else gamma)
     _check_condition(name, V, gamma)
+    if not (isinstance(max_iter, int) and max_iter >= 0) or not (math.isfinite(tol) and tol > 0):
+        raise ValueError(
+            f"trim of {name!r}: max_iter = {max_iter!r}, tol = {tol!r}; expected an integer "
+            "max_iter >= 0 and a finite tol > 0 (defaults 50 and 1e-12)"
+        )
     p = parameter_vector(ac.parameters("body"), rb.PARAMETERS)
     m, g, Iyy, cbar = (p[_I[k]] for k in ("m", "g", "Iyy", "cbar"))
     scale = np.array([1.0 / g, 1.0 / g, Iyy / (m * g * cbar)])

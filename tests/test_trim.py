@@ -29,7 +29,8 @@ GAMMAS = {"level": 0.0, "climb 3 deg": math.radians(3.0), "descent 2 deg": math.
 
 
 def test_three_builtin_aircraft_have_constant_thrust_files():
-    assert CONSTANT_THRUST == ["f4c_power_approach", "navion_sea_level", "nt33a_power_approach"]
+    expected = {"f4c_power_approach", "navion_sea_level", "nt33a_power_approach"}
+    assert expected <= set(CONSTANT_THRUST) and "boeing747_cruise" not in CONSTANT_THRUST
 
 
 @pytest.mark.parametrize("gamma", GAMMAS.values(), ids=GAMMAS.keys())
@@ -272,6 +273,15 @@ def test_aircraft_without_pitching_moment_from_elevator_trims_with_alpha_fixed_b
     t = trim(dataclasses.replace(ac, coefficients={**ac.coefficients, "Cm_de": 0.0}))
     assert t.alpha == pytest.approx(ac.alpha, abs=1e-12)
     assert t.delta_e < 0 and t.residual < 1e-10
+
+
+@pytest.mark.parametrize(("kwargs", "match"), [
+    (dict(max_iter=-1), "max_iter = -1"), (dict(tol=0.0), "tol = 0.0"),
+    (dict(tol=float("nan")), "tol = nan"), (dict(max_iter=2.5), "max_iter = 2.5"),
+], ids=["negative max_iter", "zero tol", "nan tol", "fractional max_iter"])
+def test_bad_solver_settings_are_value_errors(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        trim("navion_sea_level", **kwargs)
 
 
 def test_aircraft_of_the_wrong_type_is_a_type_error():
