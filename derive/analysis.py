@@ -127,39 +127,94 @@ class UnknownParameterError(KeyError):
 # --------------------------------------------------------------------------------------------
 # parameters
 # --------------------------------------------------------------------------------------------
-def parameter_vector(aircraft: Aircraft | Mapping[str, float], names: Sequence[str]) -> np.ndarray:
-    """The 1-D float array of parameter values in the order ``names``.
+_INERTIA_NAMES = ("Ixx", "Iyy", "Izz", "Ixz")
+_AXES = ("stability", "body")
+
+
+def parameter_vector(aircraft: Aircraft | Mapping[str, float], model, *,
+                     axes: str | None = None) -> np.ndarray:
+    """The 1-D float array of parameter values in a model's ``PARAMETERS`` order.
 
     This is the bridge between aircraft data and generated evaluators, whose functions take
     ``p`` in their ``PARAMETERS`` order. Names are those of
     :meth:`derive.data.Aircraft.parameters`: every coefficient key plus
-    ``m g Ixx Iyy Izz Ixz S b cbar rho V alpha gamma``, inertias in **stability axes**.
+    ``m g Ixx Iyy Izz Ixz S b cbar rho V alpha gamma``. The inertias depend on the axes:
+    the linear models take them in stability axes, ``generated.rigid_body`` in body axes.
+    Each generated module says which in ``INERTIA_AXES``, so pass the module itself.
 
     Parameters
     ----------
     aircraft : Aircraft or mapping
-        An aircraft (its stability-axis parameters are used) or a mapping name → value.
-    names : sequence of str
-        Parameter names, e.g. ``generated.longitudinal.PARAMETERS``.
+        An aircraft, or a mapping name → value (used as it is, e.g.
+        ``aircraft.parameters("body")``).
+    model : module or sequence of str
+        A generated module (``generated.rigid_body``, or one from
+        :func:`derive.codegen.load_compiled`): its ``PARAMETERS`` and ``INERTIA_AXES``. Or
+        the parameter names themselves.
+    axes : {"stability", "body"}, optional
+        Axes of the aircraft's inertias. Needed when ``aircraft`` is an Aircraft, the names
+        include an inertia and ``model`` declares no ``INERTIA_AXES``; it must agree with
+        ``INERTIA_AXES`` when both are given.
 
     Returns
     -------
     numpy.ndarray
-        ``float64`` array of length ``len(names)``.
+        ``float64`` array of length ``len(PARAMETERS)``.
 
     Raises
     ------
     UnknownParameterError
         (a ``KeyError``) naming every parameter that cannot be supplied.
+    ValueError
+        When the inertia axes are unknown, missing or contradict the module's.
 
     Examples
     --------
+    >>> import generated.rigid_body as rb
     >>> from derive.data import load_aircraft
     >>> ac = load_aircraft("nt33a_power_approach")
-    >>> parameter_vector(ac, ("V", "Cm_q", "S"))
+    >>> p = parameter_vector(ac, rb)                    # body-axis inertias, as rb declares
+    >>> rb.INERTIA_AXES, bool(p[rb.PARAMETERS.index("Ixz")] == ac.inertia_body.Ixz)
+    ('body', True)
+    >>> parameter_vector(ac, ("V", "Cm_q", "S"))         # no inertia: no axes needed
     array([228.  , -10.  , 234.8])
     """
-    values = aircraft.parameters("stability") if isinstance(aircraft, Aircraft) else aircraft
+    if isinstance(model, str):
+        raise TypeError(
+            f"model = {model!r}: expected a generated module (generated.{model}) or a "
+            "sequence of parameter names, not a string")
+    if hasattr(model, "PARAMETERS"):
+        names = tuple(model.PARAMETERS)
+        declared = getattr(model, "INERTIA_AXES", None)
+        what = getattr(model, "__name__", type(model).__name__)
+    else:
+        names, declared, what = tuple(model), None, "the names"
+    for label, value in (("axes", axes), (f"{what}.INERTIA_AXES", declared)):
+        if value is not None and value not in _AXES:
+            raise ValueError(f"{label} = {value!r}: unknown frame; expected 'stability' or "
+                             "'body'")
+    if axes is not None and declared is not None and axes != declared:
+        raise ValueError(
+            f"axes = {axes!r} contradicts {what}.INERTIA_AXES = {declared!r}: the module's "
+            f"inertias are in {declared} axes; drop axes= (or pass {declared!r})")
+    if isinstance(aircraft, Aircraft):
+        chosen = axes or declared
+        if chosen is None:
+            inertias = [n for n in names if n in _INERTIA_NAMES]
+            if inertias:
+                raise ValueError(
+                    f"parameter_vector: {what} include the inertias {' '.join(inertias)} but "
+                    "no axes are known; pass the generated module (it declares "
+                    "INERTIA_AXES), or axes='stability' (linear models) or axes='body' "
+                    "(generated.rigid_body)")
+            chosen = "stability"
+        values = aircraft.parameters(chosen)
+    else:
+        if axes is not None:
+            raise ValueError(
+                f"axes = {axes!r} applies to an Aircraft; a mapping's values are used as they "
+                "are (build it with aircraft.parameters(axes))")
+        values = aircraft
     missing = [n for n in names if n not in values]
     if missing:
         known = ", ".join(sorted(values)[:8]) + ", ..."
@@ -261,8 +316,8 @@ def state_matrices(aircraft: Aircraft, model: str, prefer_generated: bool = True
         mod, reason = _generated_module(model)
         if mod is not None:
             try:
-                p = parameter_vector(aircraft, tuple(mod.PARAMETERS))
-            except UnknownParameterError as exc:
+                p = parameter_vector(aircraft, mod, axes="stability")
+            except (UnknownParameterError, ValueError) as exc:
                 reason = f"generated.{model}: {exc}"
             else:
                 A, B = (np.asarray(M, dtype=float) for M in mod.state_matrices(p))
@@ -277,7 +332,7 @@ def state_matrices(aircraft: Aircraft, model: str, prefer_generated: bool = True
                 reason = (f"generated.{model} returned A {A.shape}, B {B.shape} for inputs "
                           f"{inputs}; expected (4, 4) and B with columns {_INPUTS[model]}")
     names, f = _symbolic_evaluator(model)
-    p = parameter_vector(aircraft, names)
+    p = parameter_vector(aircraft, names, axes="stability")
     A, B = (np.asarray(M, dtype=float) for M in f(*p))
     ev = Evaluator("symbolic", f"derive.linearize.linearize().{model}", reason,
                    time.perf_counter() - start)  # fmt: skip
@@ -340,8 +395,8 @@ def _generated_derivatives(aircraft):
     try:
         mod = importlib.import_module("generated.dimensional_derivatives")
         names = mod.SIGNATURES["dimensional_derivatives"]["names"]["d"]
-        p = parameter_vector(aircraft, tuple(mod.PARAMETERS))
-    except (ImportError, AttributeError, KeyError, TypeError):
+        p = parameter_vector(aircraft, mod, axes="stability")
+    except (ImportError, AttributeError, KeyError, TypeError, ValueError):
         return None
     values = np.ravel(mod.dimensional_derivatives(p))
     if values.shape != (len(names),):
@@ -374,7 +429,7 @@ def dimensional_derivative_values(aircraft: Aircraft, prefer_generated: bool = T
     d = _generated_derivatives(aircraft) if prefer_generated else None
     if d is None:
         names, params, f = _derivative_evaluator()
-        values = [float(v) for v in f(*parameter_vector(aircraft, params))]
+        values = [float(v) for v in f(*parameter_vector(aircraft, params, axes="stability"))]
         d = dict(zip(names, values, strict=True))
     i = aircraft.inertia_stability
     d.update(primed_derivatives(d, i.Ixx, i.Izz, i.Ixz))

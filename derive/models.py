@@ -20,6 +20,8 @@ flight condition in radians). Each module lists only the parameters it uses, in 
 
 from __future__ import annotations
 
+import textwrap
+
 import sympy as sp
 
 from derive.aero import (
@@ -130,12 +132,28 @@ def transfer_function_polynomials(A: sp.Matrix, B: sp.Matrix) -> tuple[list, lis
     return back, nums
 
 
-def _argument(name, names, symbols=None, doc=""):
+_INERTIAS = ("Ixx", "Iyy", "Izz", "Ixz")
+_REFERENCE = ("V", "alpha", "gamma")
+
+
+def _inertia_axes(axes: str) -> tuple:
+    """The ``INERTIA_AXES`` module constant of a model whose inertias are in ``axes``."""
+    return ("INERTIA_AXES", axes, f"the inertias Ixx Iyy Izz Ixz of PARAMETERS are in {axes} axes")
+
+
+def _argument(name, names, symbols=None, doc="", axes=None):
     from derive.codegen import Argument
 
     symbols = tuple(symbol(n) for n in names) if symbols is None else tuple(symbols)
-    units = tuple(parameter_units(n) if name == "p" else _STATE_UNITS.get(n, "") for n in names)
-    return Argument(name, symbols, tuple(names), units, doc)
+    units = []
+    for n in names:
+        unit = parameter_units(n) if name == "p" else _STATE_UNITS.get(n, "")
+        if name == "p" and axes and n in _INERTIAS:
+            unit += f", {axes} axes"
+        elif name == "p" and n in _REFERENCE:
+            unit += ", reference flight condition"
+        units.append(unit)
+    return Argument(name, symbols, tuple(names), tuple(units), doc)
 
 
 def _linear_spec(model, params, inputs, doc):
@@ -144,7 +162,7 @@ def _linear_spec(model, params, inputs, doc):
     jdx = [model.inputs.index(u) for u in inputs]
     A = model.A_solved
     B = model.B_solved.extract(list(range(A.shape[0])), jdx)
-    p = _argument("p", params, doc="parameters (see PARAMETERS)")
+    p = _argument("p", params, doc="parameters (see PARAMETERS)", axes="stability")
     used = set().union(A.free_symbols, B.free_symbols)
     extra = used - set(p.symbols)
     if extra:
@@ -162,7 +180,14 @@ def _linear_spec(model, params, inputs, doc):
             key = f"{x}/{u}"
             tfs.append((key, Output(f"num_{x}_{u}", sp.Matrix(nums[i][j])),
                         Output(f"den_{x}_{u}", sp.Matrix(den))))  # fmt: skip
-    return ModelSpec(model.name, doc, (p,), (fn,), tuple(tfs), model.states, tuple(inputs))
+    units = ", ".join(f"{n} [{_STATE_UNITS[n]}]" for n in (*model.states, *inputs))
+    doc += "\n\n" + textwrap.fill(
+        "States and inputs are perturbations from the reference condition (V, alpha, gamma "
+        f"in PARAMETERS): {units}"
+        + ("; u is the change of airspeed, not u/V" if "u" in model.states else "")
+        + ". Inertias in stability axes (INERTIA_AXES).", 88)
+    return ModelSpec(model.name, doc, (p,), (fn,), tuple(tfs), model.states, tuple(inputs),
+                     constants=(_inertia_axes("stability"),))
 
 
 def linear_specs() -> list:
@@ -191,7 +216,7 @@ def rigid_body_spec():
     eom = staged_explicit(StabilityDerivativeAerodynamics(), ThrustCoefficients())
     x = _argument("x", tuple(s.name for s in eom.states), eom.states, "state")
     u = _argument("u", tuple(s.name for s in eom.inputs), eom.inputs, "inputs")
-    p = _argument("p", RIGID_BODY_PARAMETERS, doc="parameters (see PARAMETERS)")
+    p = _argument("p", RIGID_BODY_PARAMETERS, doc="parameters (see PARAMETERS)", axes="body")
     f = eom.explicit
     # The staged program (air data, loads, rates at zero air rates, the 2x2 air-rate solve)
     # is differentiated with the air data |V|, alpha, beta as intermediate variables.
@@ -206,8 +231,14 @@ def rigid_body_spec():
     return ModelSpec(
         "rigid_body",
         "Nonlinear rigid-aircraft model (12 states, 3-2-1 Euler angles) with the\n"
-        "stability-derivative aerodynamics and thrust coefficients of derive.aero.",
-        (x, u, p), (fn_f, fn_j),
+        "stability-derivative aerodynamics and thrust coefficients of derive.aero.\n\n"
+        "Body axes: U V W and P Q R along FAC, Euler angles Phi Theta Psi from FE (z down) to\n"
+        "FAC, position xE yE zE in FE. The input thrust is a force along the body x axis (iAC),\n"
+        "added to the thrust coefficients CTx, CTz. V, alpha, gamma in PARAMETERS are the\n"
+        "reference flight condition about which the derivatives are expanded (gamma is not\n"
+        "used by f); the states carry the actual airspeed. Inertias in body axes\n"
+        "(INERTIA_AXES); derive.analysis.parameter_vector(aircraft, this module) fills p.",
+        (x, u, p), (fn_f, fn_j), constants=(_inertia_axes("body"),),
     )  # fmt: skip
 
 
@@ -236,7 +267,8 @@ def _dimensional_spec():
     d = dimensional_derivatives()
     used = set().union(*(sp.sympify(e).free_symbols for e in d.values()))
     names = tuple(n for n in RIGID_BODY_PARAMETERS if symbol(n) in used)
-    p = _argument("p", names, doc="parameters (see PARAMETERS), stability-axis inertias")
+    p = _argument("p", names, doc="parameters (see PARAMETERS), stability-axis inertias",
+                  axes="stability")
     # one output vector with named entries (not one output per parameter): a batch then
     # writes one memory stream, and a call from Python allocates one array
     out = Output("d", sp.Matrix([sp.sympify(v) for v in d.values()]),
@@ -248,5 +280,5 @@ def _dimensional_spec():
         "dimensional_derivatives",
         "Dimensional stability parameters (X_u, Z_alpha, M_q, Y_beta, L_p, N_r, ...) as\n"
         "derived by derive.linearize.dimensional_derivatives, per unit mass or inertia.",
-        (p,), (fn,),
+        (p,), (fn,), constants=(_inertia_axes("stability"),),
     )

@@ -2,6 +2,10 @@
 """Longitudinal perturbation model (u, alpha, q, theta) about steady wings-level flight,
 in the frozen stability frame, expanded in the nondimensional stability derivatives.
 
+States and inputs are perturbations from the reference condition (V, alpha, gamma in
+PARAMETERS): u [length/s], alpha [rad], q [rad/s], theta [rad], delta_e [rad]; u is the
+change of airspeed, not u/V. Inertias in stability axes (INERTIA_AXES).
+
 Arguments, in this order (each a 1-D array of its length or a 2-D array ``(N, length)``;
 2-D batches broadcast against each other and the results gain the leading dimension N):
 
@@ -33,13 +37,13 @@ p : 34 entries, parameters (see PARAMETERS)
     24  CmT_alpha  [1/rad]
     25  m  [mass (slug | kg)]
     26  g  [length/s^2]
-    27  Iyy  [mass length^2]
+    27  Iyy  [mass length^2, stability axes]
     28  S  [length^2]
     29  cbar  [length]
     30  rho  [mass/length^3]
-    31  V  [length/s]
-    32  alpha  [rad]
-    33  gamma  [rad]
+    31  V  [length/s, reference flight condition]
+    32  alpha  [rad, reference flight condition]
+    33  gamma  [rad, reference flight condition]
 
 States of the model (documentation only, no function takes x): u, alpha, q, theta.
 Inputs of the model (documentation only, no function takes u): delta_e.
@@ -53,6 +57,7 @@ __all__ = [
     "STATES",
     "INPUTS",
     "PARAMETERS",
+    "INERTIA_AXES",
     "state_matrices",
     "transfer_function_coefficients",
 ]
@@ -63,6 +68,8 @@ STATES = ('u', 'alpha', 'q', 'theta')
 INPUTS = ('delta_e',)
 #: Parameter names in the order of ``p``.
 PARAMETERS = ('CL', 'CD', 'Cm', 'CL_u', 'CL_alpha', 'CL_alphadot', 'CL_q', 'CL_de', 'CD_u', 'CD_alpha', 'CD_alphadot', 'CD_q', 'CD_de', 'Cm_u', 'Cm_alpha', 'Cm_alphadot', 'Cm_q', 'Cm_de', 'CTx', 'CTx_u', 'CTz', 'CTz_u', 'CmT', 'CmT_u', 'CmT_alpha', 'm', 'g', 'Iyy', 'S', 'cbar', 'rho', 'V', 'alpha', 'gamma')
+#: the inertias Ixx Iyy Izz Ixz of PARAMETERS are in stability axes
+INERTIA_AXES = 'stability'
 
 #: Function name -> argument (name, length) pairs and output (name, shape) pairs, in order;
 #: "names": output name -> the names of its entries (row-major), for outputs that have them.
@@ -87,13 +94,36 @@ def _argument(value, name, size):
     a = np.asarray(value)
     if a.dtype != np.float64:
         # complex inputs stay complex (complex-step differentiation), all else is float64
-        a = a.astype(np.complex128 if a.dtype.kind == "c" else np.float64)
+        a = _numbers(a, name)
     if a.ndim not in (1, 2) or a.shape[-1] != size:
         raise ValueError(
             f"argument {name!r}: expected length {size} (shape ({size},) or (N, {size})), "
             f"found shape {a.shape}; pass one point as a 1-D array or N points as rows"
         )
     return a
+
+
+def _numbers(a, name):
+    """``a`` as float64 (complex128 if complex); anything but numbers is a ValueError."""
+    if a.dtype.kind in "biuf":
+        return a.astype(np.float64)
+    if a.dtype.kind == "c":
+        return a.astype(np.complex128)
+    if a.dtype.kind == "O":
+        flat = a.ravel()
+        for k, v in enumerate(flat):
+            if v is None:
+                raise ValueError(
+                    f"argument {name!r}: entry {k} is None; expected a number in every slot "
+                    "(see PARAMETERS, STATES, INPUTS for the order)")
+        try:
+            return a.astype(np.complex128 if any(isinstance(v, complex) for v in flat)
+                            else np.float64)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"argument {name!r}: {exc}; expected numbers") from None
+    raise ValueError(
+        f"argument {name!r}: expected numbers, found an array of dtype {a.dtype} "
+        f"(e.g. {a.ravel()[:1].tolist()}); convert it with np.asarray(..., dtype=float)")
 
 
 def _atan2(y, x):
@@ -112,31 +142,60 @@ def _dtype(*arrays):
     return np.complex128 if any(a.dtype.kind == "c" for a in arrays) else np.float64
 
 
-def _outputs(out, function, batch, dtype, layout):
-    """The arrays given as ``out=``, checked against the result shapes and dtype; those with
-    constant zero entries are zeroed (the kernels write only the other entries)."""
+def _outputs(out, function, batch, dtype, layout, args):
+    """The arrays given as ``out=``, checked against the result shapes and dtype and against
+    sharing memory with the arguments ``args`` (name -> array); those with constant zero
+    entries are zeroed (the kernels write only the other entries)."""
+    expected = "an array" if len(layout) == 1 else f"a tuple of {len(layout)} arrays"
     if isinstance(out, np.ndarray):
+        if len(layout) != 1:
+            raise TypeError(f"{function}: out must be {expected}, one per result, found one "
+                            "array")
         out = (out,)
     if not isinstance(out, tuple | list) or len(out) != len(layout):
-        expected = "an array" if len(layout) == 1 else f"a tuple of {len(layout)} arrays"
         found = type(out).__name__
         if isinstance(out, tuple | list):
             found += f" of {len(out)}"
         raise TypeError(f"{function}: out must be {expected}, one per result, found {found}")
     for k, (a, (shape, zero)) in enumerate(zip(out, layout, strict=True)):
         want = batch + shape
-        if (not isinstance(a, np.ndarray) or a.shape != want or a.dtype != dtype
-                or not a.flags.c_contiguous or not a.flags.writeable):
-            found = (f"a {a.dtype} array of shape {a.shape}" if isinstance(a, np.ndarray)
-                     else f"a {type(a).__name__}")
+        wrong = []
+        if not isinstance(a, np.ndarray):
+            wrong.append(f"found a {type(a).__name__}")
+        else:
+            if a.shape != want:
+                wrong.append(f"shape {a.shape}")
+            if a.dtype != dtype:
+                wrong.append(f"dtype {a.dtype}")
+            if not a.flags.c_contiguous:
+                wrong.append("not C-contiguous (a transposed, Fortran-ordered or strided view)")
+            if not a.flags.writeable:
+                wrong.append("read-only")
+        if wrong:
             raise ValueError(
                 f"{function}: out[{k}] must be a writable C-contiguous {np.dtype(dtype).name} "
-                f"array of shape {want}, found {found}; allocate it with "
+                f"array of shape {want}; it is {', '.join(wrong)}; allocate it with "
                 f"np.empty({want}, dtype=np.{np.dtype(dtype).name})"
             )
+    _separate(function, out, args)
+    for a, (_, zero) in zip(out, layout, strict=True):
         if zero:
             a[...] = 0
     return tuple(out)
+
+
+def _separate(function, out, args):
+    """Outputs must not share memory with the inputs (nor with each other)."""
+    for k, o in enumerate(out):
+        for name, a in args.items():
+            if np.shares_memory(o, a):
+                raise ValueError(
+                    f"{function}: out[{k}] shares memory with argument {name!r}; the results "
+                    "would overwrite the inputs while they are read: pass a separate array")
+        for j in range(k):
+            if np.shares_memory(o, out[j]):
+                raise ValueError(f"{function}: out[{k}] shares memory with out[{j}]; pass "
+                                 "separate arrays")
 
 
 def _batch(arrays):
@@ -264,7 +323,7 @@ def state_matrices(p, *, out=None):
         A = np.zeros(batch + (4, 4,), dtype=dtype)
         B = np.zeros(batch + (4, 1,), dtype=dtype)
     else:
-        A, B = _outputs(out, "state_matrices", batch, dtype, (((4, 4,), True), ((4, 1,), True), ))
+        A, B = _outputs(out, "state_matrices", batch, dtype, (((4, 4,), True), ((4, 1,), True), ), { "p": p })
     if not batch:
         _state_matrices_kernel(p, A.reshape(16), B.reshape(4))
     else:
@@ -501,7 +560,7 @@ def _transfer_function_coefficients(p, *, out=None):
         num_theta_delta_e = np.zeros(batch + (4,), dtype=dtype)
         den_theta_delta_e = np.empty(batch + (5,), dtype=dtype)
     else:
-        num_u_delta_e, den_u_delta_e, num_alpha_delta_e, den_alpha_delta_e, num_q_delta_e, den_q_delta_e, num_theta_delta_e, den_theta_delta_e = _outputs(out, "transfer_function_coefficients", batch, dtype, (((4,), False), ((5,), False), ((4,), False), ((5,), False), ((4,), True), ((5,), False), ((4,), True), ((5,), False), ))
+        num_u_delta_e, den_u_delta_e, num_alpha_delta_e, den_alpha_delta_e, num_q_delta_e, den_q_delta_e, num_theta_delta_e, den_theta_delta_e = _outputs(out, "transfer_function_coefficients", batch, dtype, (((4,), False), ((5,), False), ((4,), False), ((5,), False), ((4,), True), ((5,), False), ((4,), True), ((5,), False), ), { "p": p })
     if not batch:
         _transfer_function_coefficients_kernel(p, num_u_delta_e.reshape(4), den_u_delta_e.reshape(5), num_alpha_delta_e.reshape(4), den_alpha_delta_e.reshape(5), num_q_delta_e.reshape(4), den_q_delta_e.reshape(5), num_theta_delta_e.reshape(4), den_theta_delta_e.reshape(5))
     else:

@@ -2,6 +2,13 @@
 """Nonlinear rigid-aircraft model (12 states, 3-2-1 Euler angles) with the
 stability-derivative aerodynamics and thrust coefficients of derive.aero.
 
+Body axes: U V W and P Q R along FAC, Euler angles Phi Theta Psi from FE (z down) to
+FAC, position xE yE zE in FE. The input thrust is a force along the body x axis (iAC),
+added to the thrust coefficients CTx, CTz. V, alpha, gamma in PARAMETERS are the
+reference flight condition about which the derivatives are expanded (gamma is not
+used by f); the states carry the actual airspeed. Inertias in body axes
+(INERTIA_AXES); derive.analysis.parameter_vector(aircraft, this module) fills p.
+
 Arguments, in this order (each a 1-D array of its length or a 2-D array ``(N, length)``;
 2-D batches broadcast against each other and the results gain the leading dimension N):
 
@@ -73,17 +80,17 @@ p : 58 entries, parameters (see PARAMETERS)
     44  CnT_beta  [1/rad]
     45  m  [mass (slug | kg)]
     46  g  [length/s^2]
-    47  Ixx  [mass length^2]
-    48  Iyy  [mass length^2]
-    49  Izz  [mass length^2]
-    50  Ixz  [mass length^2]
+    47  Ixx  [mass length^2, body axes]
+    48  Iyy  [mass length^2, body axes]
+    49  Izz  [mass length^2, body axes]
+    50  Ixz  [mass length^2, body axes]
     51  S  [length^2]
     52  b  [length]
     53  cbar  [length]
     54  rho  [mass/length^3]
-    55  V  [length/s]
-    56  alpha  [rad]
-    57  gamma  [rad]
+    55  V  [length/s, reference flight condition]
+    56  alpha  [rad, reference flight condition]
+    57  gamma  [rad, reference flight condition]
 
 This module imports only NumPy.
 """
@@ -94,6 +101,7 @@ __all__ = [
     "STATES",
     "INPUTS",
     "PARAMETERS",
+    "INERTIA_AXES",
     "state_derivative",
     "jacobians",
 ]
@@ -104,6 +112,8 @@ STATES = ('U', 'V', 'W', 'P', 'Q', 'R', 'Phi', 'Theta', 'Psi', 'xE', 'yE', 'zE')
 INPUTS = ('delta_e', 'delta_a', 'delta_r', 'thrust')
 #: Parameter names in the order of ``p``.
 PARAMETERS = ('CL', 'CD', 'Cm', 'CL_u', 'CL_alpha', 'CL_alphadot', 'CL_q', 'CL_de', 'CD_u', 'CD_alpha', 'CD_alphadot', 'CD_q', 'CD_de', 'Cm_u', 'Cm_alpha', 'Cm_alphadot', 'Cm_q', 'Cm_de', 'Cy_beta', 'Cy_betadot', 'Cy_p', 'Cy_r', 'Cy_da', 'Cy_dr', 'Cl_beta', 'Cl_betadot', 'Cl_p', 'Cl_r', 'Cl_da', 'Cl_dr', 'Cn_beta', 'Cn_betadot', 'Cn_p', 'Cn_r', 'Cn_da', 'Cn_dr', 'CTx', 'CTx_u', 'CTz', 'CTz_u', 'CmT', 'CmT_u', 'CmT_alpha', 'ClT_beta', 'CnT_beta', 'm', 'g', 'Ixx', 'Iyy', 'Izz', 'Ixz', 'S', 'b', 'cbar', 'rho', 'V', 'alpha', 'gamma')
+#: the inertias Ixx Iyy Izz Ixz of PARAMETERS are in body axes
+INERTIA_AXES = 'body'
 
 #: Function name -> argument (name, length) pairs and output (name, shape) pairs, in order;
 #: "names": output name -> the names of its entries (row-major), for outputs that have them.
@@ -128,13 +138,36 @@ def _argument(value, name, size):
     a = np.asarray(value)
     if a.dtype != np.float64:
         # complex inputs stay complex (complex-step differentiation), all else is float64
-        a = a.astype(np.complex128 if a.dtype.kind == "c" else np.float64)
+        a = _numbers(a, name)
     if a.ndim not in (1, 2) or a.shape[-1] != size:
         raise ValueError(
             f"argument {name!r}: expected length {size} (shape ({size},) or (N, {size})), "
             f"found shape {a.shape}; pass one point as a 1-D array or N points as rows"
         )
     return a
+
+
+def _numbers(a, name):
+    """``a`` as float64 (complex128 if complex); anything but numbers is a ValueError."""
+    if a.dtype.kind in "biuf":
+        return a.astype(np.float64)
+    if a.dtype.kind == "c":
+        return a.astype(np.complex128)
+    if a.dtype.kind == "O":
+        flat = a.ravel()
+        for k, v in enumerate(flat):
+            if v is None:
+                raise ValueError(
+                    f"argument {name!r}: entry {k} is None; expected a number in every slot "
+                    "(see PARAMETERS, STATES, INPUTS for the order)")
+        try:
+            return a.astype(np.complex128 if any(isinstance(v, complex) for v in flat)
+                            else np.float64)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"argument {name!r}: {exc}; expected numbers") from None
+    raise ValueError(
+        f"argument {name!r}: expected numbers, found an array of dtype {a.dtype} "
+        f"(e.g. {a.ravel()[:1].tolist()}); convert it with np.asarray(..., dtype=float)")
 
 
 def _atan2(y, x):
@@ -153,31 +186,60 @@ def _dtype(*arrays):
     return np.complex128 if any(a.dtype.kind == "c" for a in arrays) else np.float64
 
 
-def _outputs(out, function, batch, dtype, layout):
-    """The arrays given as ``out=``, checked against the result shapes and dtype; those with
-    constant zero entries are zeroed (the kernels write only the other entries)."""
+def _outputs(out, function, batch, dtype, layout, args):
+    """The arrays given as ``out=``, checked against the result shapes and dtype and against
+    sharing memory with the arguments ``args`` (name -> array); those with constant zero
+    entries are zeroed (the kernels write only the other entries)."""
+    expected = "an array" if len(layout) == 1 else f"a tuple of {len(layout)} arrays"
     if isinstance(out, np.ndarray):
+        if len(layout) != 1:
+            raise TypeError(f"{function}: out must be {expected}, one per result, found one "
+                            "array")
         out = (out,)
     if not isinstance(out, tuple | list) or len(out) != len(layout):
-        expected = "an array" if len(layout) == 1 else f"a tuple of {len(layout)} arrays"
         found = type(out).__name__
         if isinstance(out, tuple | list):
             found += f" of {len(out)}"
         raise TypeError(f"{function}: out must be {expected}, one per result, found {found}")
     for k, (a, (shape, zero)) in enumerate(zip(out, layout, strict=True)):
         want = batch + shape
-        if (not isinstance(a, np.ndarray) or a.shape != want or a.dtype != dtype
-                or not a.flags.c_contiguous or not a.flags.writeable):
-            found = (f"a {a.dtype} array of shape {a.shape}" if isinstance(a, np.ndarray)
-                     else f"a {type(a).__name__}")
+        wrong = []
+        if not isinstance(a, np.ndarray):
+            wrong.append(f"found a {type(a).__name__}")
+        else:
+            if a.shape != want:
+                wrong.append(f"shape {a.shape}")
+            if a.dtype != dtype:
+                wrong.append(f"dtype {a.dtype}")
+            if not a.flags.c_contiguous:
+                wrong.append("not C-contiguous (a transposed, Fortran-ordered or strided view)")
+            if not a.flags.writeable:
+                wrong.append("read-only")
+        if wrong:
             raise ValueError(
                 f"{function}: out[{k}] must be a writable C-contiguous {np.dtype(dtype).name} "
-                f"array of shape {want}, found {found}; allocate it with "
+                f"array of shape {want}; it is {', '.join(wrong)}; allocate it with "
                 f"np.empty({want}, dtype=np.{np.dtype(dtype).name})"
             )
+    _separate(function, out, args)
+    for a, (_, zero) in zip(out, layout, strict=True):
         if zero:
             a[...] = 0
     return tuple(out)
+
+
+def _separate(function, out, args):
+    """Outputs must not share memory with the inputs (nor with each other)."""
+    for k, o in enumerate(out):
+        for name, a in args.items():
+            if np.shares_memory(o, a):
+                raise ValueError(
+                    f"{function}: out[{k}] shares memory with argument {name!r}; the results "
+                    "would overwrite the inputs while they are read: pass a separate array")
+        for j in range(k):
+            if np.shares_memory(o, out[j]):
+                raise ValueError(f"{function}: out[{k}] shares memory with out[{j}]; pass "
+                                 "separate arrays")
 
 
 def _batch(arrays):
@@ -425,7 +487,7 @@ def state_derivative(x, u, p, *, out=None):
     if out is None:
         f = np.empty(batch + (12,), dtype=dtype)
     else:
-        f, = _outputs(out, "state_derivative", batch, dtype, (((12,), False), ))
+        f, = _outputs(out, "state_derivative", batch, dtype, (((12,), False), ), { "x": x, "u": u, "p": p })
     if not batch:
         _state_derivative_kernel(x, u, p, f.reshape(12))
     else:
@@ -1277,7 +1339,7 @@ def jacobians(x, u, p, *, out=None):
         dfdx = np.zeros(batch + (12, 12,), dtype=dtype)
         dfdu = np.zeros(batch + (12, 4,), dtype=dtype)
     else:
-        f, dfdx, dfdu = _outputs(out, "jacobians", batch, dtype, (((12,), False), ((12, 12,), True), ((12, 4,), True), ))
+        f, dfdx, dfdu = _outputs(out, "jacobians", batch, dtype, (((12,), False), ((12, 12,), True), ((12, 4,), True), ), { "x": x, "u": u, "p": p })
     if not batch:
         _jacobians_kernel(x, u, p, f.reshape(12), dfdx.reshape(144), dfdu.reshape(48))
     else:

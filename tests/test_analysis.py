@@ -47,12 +47,52 @@ def nt33_symbolic(nt33):
 
 def test_parameter_vector_follows_the_requested_order(nt33):
     names = ("V", "Cm_q", "Ixz", "g", "alpha")
-    p = parameter_vector(nt33, names)
+    p = parameter_vector(nt33, names, axes="stability")
     params = nt33.parameters("stability")
     assert p.dtype == np.float64 and p.shape == (5,)
     assert list(p) == [params[n] for n in names]
     # stability-axis inertia, not the body-axis one given in the file
     assert p[2] == nt33.inertia_stability.Ixz != nt33.inertia_body.Ixz
+
+
+def test_parameter_vector_takes_the_inertia_axes_each_generated_module_declares(nt33):
+    """The nonlinear model needs body-axis inertias, the linear ones stability-axis ones:
+    passing the module picks the right ones (a silent mix-up changed the lateral dynamics
+    of the F-4C by 22 %)."""
+    import generated.dimensional_derivatives as dd
+    import generated.lateral as lat
+    import generated.longitudinal as lon
+    import generated.rigid_body as rb
+
+    assert (lon.INERTIA_AXES, lat.INERTIA_AXES, dd.INERTIA_AXES, rb.INERTIA_AXES) == (
+        "stability", "stability", "stability", "body")
+    i = rb.PARAMETERS.index("Ixz")
+    assert parameter_vector(nt33, rb)[i] == nt33.inertia_body.Ixz
+    assert parameter_vector(nt33, rb, axes="body")[i] == nt33.inertia_body.Ixz
+    j = lat.PARAMETERS.index("Ixz")
+    assert parameter_vector(nt33, lat)[j] == nt33.inertia_stability.Ixz
+    body = nt33.parameters("body")
+    assert parameter_vector(body, rb)[i] == body["Ixz"]  # a mapping is used as it is
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda ac, rb: parameter_vector(ac, rb.PARAMETERS), ValueError,
+     r"inertias Ixx Iyy Izz Ixz but no axes.*pass the generated module"),
+    (lambda ac, rb: parameter_vector(ac, rb, axes="stability"), ValueError,
+     r"axes = 'stability' contradicts .*rigid_body.INERTIA_AXES = 'body'"),
+    (lambda ac, rb: parameter_vector(ac, ("Ixx",), axes="wind"), ValueError,
+     r"axes = 'wind': unknown frame; expected 'stability' or 'body'"),
+    (lambda ac, rb: parameter_vector(ac.parameters("body"), rb, axes="body"), ValueError,
+     r"axes = 'body' applies to an Aircraft"),
+    (lambda ac, rb: parameter_vector(ac, "rigid_body"), TypeError,
+     r"model = 'rigid_body': expected a generated module \(generated.rigid_body\)"),
+])  # fmt: skip
+def test_parameter_vector_refuses_unknown_or_contradicting_inertia_axes(nt33, call, error,
+                                                                        match):
+    import generated.rigid_body as rb
+
+    with pytest.raises(error, match=match):
+        call(nt33, rb)
 
 
 def test_parameter_vector_accepts_a_mapping_and_names_every_missing_parameter():

@@ -206,6 +206,31 @@ def test_pendulum_rejects_wrong_shapes_naming_the_argument(numpy_modules, compil
             mod.state_derivative(*args)
 
 
+@pytest.mark.parametrize(
+    ("p", "match"),
+    [
+        ([1.0, None, 1.0, 1.0], r"argument 'p': entry 1 is None; expected a number"),
+        (np.array(["1", "2", "3", "4"]), r"argument 'p': expected numbers, found an array of "
+                                         r"dtype <U1"),
+        ([1.0, "k", 1.0, 1.0], r"argument 'p': expected numbers"),
+        (np.array([1.0, None, 1.0, 1.0], dtype=object), r"argument 'p': entry 1 is None"),
+    ],
+    ids=["none-in-list", "strings", "mixed-list", "object-array"],
+)
+def test_pendulum_rejects_values_that_are_not_numbers_naming_the_argument(
+        numpy_modules, compiled, p, match):
+    """None would become NaN and the results silently NaN: an error names the slot."""
+    for mod in (numpy_modules["damped_pendulum"], compiled["damped_pendulum"]):
+        with pytest.raises(ValueError, match=match):
+            mod.state_derivative([0.1, 0.2], [0.0], p)
+    from fractions import Fraction
+
+    mod = numpy_modules["damped_pendulum"]
+    exact = np.array([Fraction(1, 2), Fraction(3, 2)], dtype=object)  # numbers: accepted
+    np.testing.assert_array_equal(mod.state_derivative(exact, [0.0], [1, 1, 1, 1]),
+                                  mod.state_derivative([0.5, 1.5], [0.0], [1, 1, 1, 1]))
+
+
 def test_spring_transfer_function_coefficients_highest_power_first(numpy_modules, rng):
     mod = numpy_modules["mass_spring_damper"]
     p = rng.uniform(0.5, 2.0, 3)
@@ -426,6 +451,30 @@ def test_missing_compiler_falls_back_to_numpy_with_a_warning(rendered, tmp_path,
     f = mod.state_derivative([0.0, 1.0], [0.0], [9.81, 1.0, 0.5, 1.0])
     np.testing.assert_allclose(f, [1.0, -0.5])
     with pytest.raises(CompileError, match="no-such-compiler"):
+        load_compiled("damped_pendulum", rendered["damped_pendulum"], fallback=False)
+
+
+def test_unwritable_cache_or_missing_python_headers_fall_back_with_a_warning(
+        rendered, tmp_path, monkeypatch):
+    """The machine, not the generated code, is at fault: warn naming the fix, use NumPy."""
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder\n")
+    monkeypatch.setenv("DERIVE_CACHE_DIR", str(blocker / "cache"))
+    with pytest.warns(CompilerNotFoundWarning, match=r"cannot write the compile cache .*"
+                      r"a-file/cache.*set DERIVE_CACHE_DIR to a writable folder"):
+        mod = load_compiled("damped_pendulum", rendered["damped_pendulum"])
+    assert mod.BACKEND == "numpy"
+    fake = tmp_path / "nohdrcc"
+    fake.write_text("#!/bin/sh\necho 'binding.c:1:10: fatal error: Python.h: No such file "
+                    "or directory' >&2\nexit 1\n")
+    fake.chmod(0o755)
+    monkeypatch.setenv("CC", str(fake))
+    monkeypatch.setenv("DERIVE_CACHE_DIR", str(tmp_path / "cache"))
+    with pytest.warns(CompilerNotFoundWarning, match=r"cannot find the Python or NumPy "
+                      r"headers.*python3-dev"):
+        mod = load_compiled("damped_pendulum", rendered["damped_pendulum"])
+    assert mod.BACKEND == "numpy"
+    with pytest.raises(CompileError, match="python3-dev"):
         load_compiled("damped_pendulum", rendered["damped_pendulum"], fallback=False)
 
 
@@ -857,11 +906,20 @@ def test_results_are_written_into_given_arrays(numpy_modules, compiled, rng):
         one = mod.state_derivative(x[0], u[0], p, out=np.empty(2))
         np.testing.assert_allclose(one, want[0][0], rtol=1e-12)
         with pytest.raises(ValueError, match=r"out\[1\] must be a writable C-contiguous "
-                           r"float64 array of shape \(7, 2, 2\), found a float64 array of "
-                           r"shape \(7, 2\)"):
+                           r"float64 array of shape \(7, 2, 2\); it is shape \(7, 2\)"):
             mod.jacobians(x, u, p, out=(out[0], out[0], out[2]))
-        with pytest.raises(ValueError, match=r"out\[0\] must be a writable C-contiguous"):
+        with pytest.raises(ValueError, match=r"out\[0\] must be a writable C-contiguous.*"
+                           r"it is not C-contiguous"):
             mod.jacobians(x, u, p, out=(out[0][:, ::-1], out[1], out[2]))
+        with pytest.raises(ValueError, match=r"out\[2\] shares memory with out\[0\]"):
+            mod.jacobians(x, u, p, out=(out[0], out[1], out[0].reshape(7, 2, 1)))
+        xx = x.copy()
+        with pytest.raises(ValueError, match=r"out\[0\] shares memory with argument 'x'"):
+            mod.state_derivative(xx, u, p, out=xx)
+        assert np.array_equal(xx, x)  # nothing written before the refusal
+        with pytest.raises(TypeError, match="out must be a tuple of 3 arrays, one per "
+                           "result, found one array"):
+            mod.jacobians(x, u, p, out=out[0])
         with pytest.raises(TypeError, match="out must be a tuple of 3 arrays, one per "
                            "result, found tuple of 2"):
             mod.jacobians(x, u, p, out=out[:2])

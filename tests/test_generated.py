@@ -136,7 +136,8 @@ def test_batches_broadcast_and_equal_single_calls(rng):
 
 
 def test_wrong_parameter_length_is_a_clear_error():
-    with pytest.raises(ValueError, match="p"):
+    n = len(lon.PARAMETERS)
+    with pytest.raises(ValueError, match=rf"argument 'p': expected length {n} .*found shape \(3,\)"):
         lon.state_matrices(np.zeros(3))
 
 

@@ -17,6 +17,7 @@ import hashlib
 import importlib.machinery
 import importlib.util
 import os
+import re
 import shlex
 import subprocess
 import sys
@@ -47,7 +48,8 @@ class CompileError(RuntimeError):
 
 
 class CompilerNotFoundWarning(RuntimeWarning):
-    """No C compiler could be run; the NumPy module is used instead."""
+    """The C could not be built here (no compiler, no Python headers, an unwritable cache);
+    the NumPy module is used instead."""
 
 
 def _generated_dir() -> Path:
@@ -151,8 +153,14 @@ def _build(name: str, sources: dict, flags) -> Path:
     target = root / f"{module_name}{suffix}"
     if target.is_file():
         return target
-    root.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=root, prefix=f".build-{name}-") as tmp:
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+        workdir = tempfile.TemporaryDirectory(dir=root, prefix=f".build-{name}-")
+    except OSError as exc:
+        raise _CannotBuild(
+            f"cannot write the compile cache {root} ({exc.strerror or exc}); set "
+            "DERIVE_CACHE_DIR to a writable folder") from exc
+    with workdir as tmp:
         tmpdir = Path(tmp)
         for rel, text in sources.items():
             (tmpdir / Path(rel).name).write_text(text, encoding="utf-8")
@@ -166,6 +174,12 @@ def _build(name: str, sources: dict, flags) -> Path:
             proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
         except (FileNotFoundError, PermissionError) as exc:
             raise _NoCompiler(f"cannot run the C compiler {cc[0]!r} ({exc})") from exc
+        if proc.returncode != 0 and re.search(r"\b(Python|numpy/\w+)\.h\b", proc.stderr) and \
+                re.search(r"No such file|not found|cannot open", proc.stderr):
+            raise _CannotBuild(
+                f"the C compiler {cc[0]!r} cannot find the Python or NumPy headers ({include}, "
+                f"{np_include}); install the Python development files (Debian: "
+                "python3-dev)")
         if proc.returncode != 0:
             raise CompileError(
                 f"compiling model {name!r} failed (exit {proc.returncode}).\ncommand: "
@@ -175,7 +189,11 @@ def _build(name: str, sources: dict, flags) -> Path:
     return target
 
 
-class _NoCompiler(OSError):
+class _CannotBuild(OSError):
+    """The environment cannot build the extension (not a fault of the generated code)."""
+
+
+class _NoCompiler(_CannotBuild):
     pass
 
 
@@ -203,8 +221,10 @@ def load_compiled(name: str, files: dict | None = None, directory=None, *,
     cflags : sequence of str
         Compiler flags (the compiler is ``$CC``, default ``cc``).
     fallback : bool
-        When no compiler can be run, warn and return the NumPy module (default); with
-        ``False`` raise :class:`CompileError`.
+        When the machine cannot build the C (no compiler can be run, the compiler finds no
+        ``Python.h``, the cache folder cannot be written), warn and return the NumPy module
+        (default); with ``False`` raise :class:`CompileError`. A compiler error in the
+        generated code itself always raises.
 
     Returns
     -------
@@ -237,19 +257,22 @@ def load_compiled(name: str, files: dict | None = None, directory=None, *,
              "binding": binding}
     try:
         path = _build(name, build, tuple(cflags))
-    except _NoCompiler as exc:
+    except _CannotBuild as exc:
+        fix = ("install a C compiler or set CC" if isinstance(exc, _NoCompiler)
+               else "fix that")
         if not fallback:
-            raise CompileError(f"{exc}; install a C compiler or set CC") from exc
+            raise CompileError(f"{exc}; {fix}") from exc
         warnings.warn(
-            f"{exc}; using the NumPy module for model {name!r} (install a C compiler or set "
-            "CC to use the compiled code)", CompilerNotFoundWarning, stacklevel=2)
+            f"{exc}; using the NumPy module for model {name!r} ({fix} to use the compiled "
+            "code)", CompilerNotFoundWarning, stacklevel=2)
         numpy_module.BACKEND = "numpy"
         numpy_module.EXTENSION = None
         return numpy_module
     ext = _import_extension(path)
     module = types.ModuleType(f"{name}_compiled", numpy_module.__doc__)
     module.__file__ = f"<compiled {name}>"
-    for attr in ("STATES", "INPUTS", "PARAMETERS", "SIGNATURES"):
+    constants = [a for a in numpy_module.__all__ if a.isupper()]  # INERTIA_AXES, ...
+    for attr in dict.fromkeys(["STATES", "INPUTS", "PARAMETERS", "SIGNATURES", *constants]):
         setattr(module, attr, getattr(numpy_module, attr))
     module._ext = ext
     module._np = numpy_module

@@ -21,8 +21,14 @@ from derive.codegen.spec import Function, ModelSpec, SpecError
 
 __all__ = ["render", "TEMPLATE_DIR", "TEMPLATES", "environment"]
 
-#: ``<repo>/templates``.
-TEMPLATE_DIR = Path(__file__).resolve().parents[2] / "templates"
+def _template_dir() -> Path:
+    repo = Path(__file__).resolve().parents[2] / "templates"  # a checkout (editable install)
+    packaged = Path(__file__).resolve().parents[1] / "_templates"  # a wheel
+    return repo if repo.is_dir() or not packaged.is_dir() else packaged
+
+
+#: ``<repo>/templates`` in a checkout; ``derive/_templates`` in an installed wheel.
+TEMPLATE_DIR = _template_dir()
 
 #: Output path pattern -> template (relative to :data:`TEMPLATE_DIR`).
 TEMPLATES = {
@@ -281,7 +287,7 @@ def render(spec: ModelSpec, *, cse: bool = True) -> dict[str, str]:
         "model": spec.name,
         "MODEL": spec.name.upper(),
         "doc": spec.doc.strip(),
-        "summary": (spec.doc.strip().splitlines() or [spec.name])[0],
+        "summary": spec.doc.strip().split("\n\n")[0] or spec.name,  # the first paragraph
         "arguments": arguments,
         "functions": functions,
         "all_functions": all_functions,
@@ -289,6 +295,7 @@ def render(spec: ModelSpec, *, cse: bool = True) -> dict[str, str]:
         "states": list(spec.state_names),
         "inputs": list(spec.input_names),
         "parameters": list(spec.parameter_names),
+        "constants": [{"name": n, "py": repr(v), "doc": d} for n, v, d in spec.constants],
         "has_x": any(a.name == "x" for a in spec.arguments),
         "has_u": any(a.name == "u" for a in spec.arguments),
     }

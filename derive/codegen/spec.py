@@ -245,6 +245,11 @@ class ModelSpec:
     states, inputs : tuple of str
         State and input names documented as ``STATES`` and ``INPUTS`` when the model has
         no ``x`` or ``u`` argument (a linear model whose functions take only ``p``).
+    constants : tuple of (str, value, str)
+        Module constants ``(NAME, value, doc)``: upper-case names, values ``str``, ``int``,
+        ``float`` or ``bool``; written to the NumPy module (and its ``__all__``), the
+        compiled module and, as a comment, the C header. The checked-in models declare
+        ``INERTIA_AXES`` this way, which :func:`derive.analysis.parameter_vector` reads.
     """
 
     name: str
@@ -254,11 +259,14 @@ class ModelSpec:
     transfer_functions: tuple = ()
     states: tuple = ()
     inputs: tuple = ()
+    constants: tuple = ()
 
     def __post_init__(self):
         _check_identifier("model", self.name)
-        for attr in ("arguments", "functions", "transfer_functions", "states", "inputs"):
+        for attr in ("arguments", "functions", "transfer_functions", "states", "inputs",
+                     "constants"):
             object.__setattr__(self, attr, tuple(getattr(self, attr)))
+        self._check_constants()
         arg_names = [a.name for a in self.arguments]
         if len(set(arg_names)) != len(arg_names):
             raise SpecError(f"model {self.name!r}: argument names {arg_names} repeat")
@@ -304,6 +312,29 @@ class ModelSpec:
                     "model has no argument 'p'"
                 )
 
+    def _check_constants(self):
+        seen = set()
+        for c in self.constants:
+            if not (isinstance(c, tuple) and len(c) == 3 and isinstance(c[0], str)
+                    and isinstance(c[2], str)):
+                raise SpecError(
+                    f"model {self.name!r}: constant {c!r} is not a (NAME, value, doc) tuple")
+            name, value, _ = c
+            if not re.fullmatch(r"[A-Z][A-Z0-9_]*", name):
+                raise SpecError(
+                    f"model {self.name!r}: constant name {name!r} must be upper case "
+                    "(letters, digits, underscores), e.g. 'INERTIA_AXES'")
+            if name in _RESERVED_CONSTANTS or name in seen:
+                raise SpecError(
+                    f"model {self.name!r}: constant {name!r} repeats or is a name the "
+                    f"generated module defines itself ({', '.join(_RESERVED_CONSTANTS)}); "
+                    "rename it")
+            if not isinstance(value, (str, int, float, bool)):
+                raise SpecError(
+                    f"model {self.name!r}: constant {name!r} = {value!r} "
+                    f"({type(value).__name__}); expected a str, int, float or bool")
+            seen.add(name)
+
     def argument(self, name: str) -> Argument:
         """Return the argument called ``name``."""
         for a in self.arguments:
@@ -325,6 +356,10 @@ class ModelSpec:
     def parameter_names(self) -> tuple:
         """Names of the parameters (the ``p`` argument), empty without one."""
         return self.argument("p").names if _has(self, "p") else ()
+
+
+_RESERVED_CONSTANTS = ("STATES", "INPUTS", "PARAMETERS", "SIGNATURES", "BLOCK", "BACKEND",
+                       "EXTENSION")
 
 
 def _has(spec: ModelSpec, name: str) -> bool:

@@ -51,15 +51,17 @@
 //   43  ClT_beta  [1/rad]
 //   44  CnT_beta  [1/rad]
 //   45  m  [mass (slug | kg)]
-//   46  Ixx  [mass length^2]
-//   47  Iyy  [mass length^2]
-//   48  Izz  [mass length^2]
+//   46  Ixx  [mass length^2, stability axes]
+//   47  Iyy  [mass length^2, stability axes]
+//   48  Izz  [mass length^2, stability axes]
 //   49  S  [length^2]
 //   50  b  [length]
 //   51  cbar  [length]
 //   52  rho  [mass/length^3]
-//   53  V  [length/s]
-//   54  alpha  [rad]
+//   53  V  [length/s, reference flight condition]
+//   54  alpha  [rad, reference flight condition]
+//
+// INERTIA_AXES = 'stability': the inertias Ixx Iyy Izz Ixz of PARAMETERS are in stability axes
 //
 // Outputs are written row-major. Functions allocate nothing and keep no state; outputs must
 // not overlap the inputs. A *_batch function takes n points: argument a laid out [n][len(a)],

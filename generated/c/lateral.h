@@ -2,6 +2,10 @@
 // Lateral perturbation model (beta, p, r, phi) about steady wings-level flight, in the
 // frozen stability frame, expanded in the nondimensional stability derivatives.
 //
+// States and inputs are perturbations from the reference condition (V, alpha, gamma in
+// PARAMETERS): beta [rad], p [rad/s], r [rad/s], phi [rad], delta_a [rad], delta_r [rad].
+// Inertias in stability axes (INERTIA_AXES).
+//
 // Arguments are contiguous arrays of doubles, in this order (slot, name, unit):
 //
 // p[31]: parameters (see PARAMETERS)
@@ -27,19 +31,21 @@
 //   19  CnT_beta  [1/rad]
 //   20  m  [mass (slug | kg)]
 //   21  g  [length/s^2]
-//   22  Ixx  [mass length^2]
-//   23  Izz  [mass length^2]
-//   24  Ixz  [mass length^2]
+//   22  Ixx  [mass length^2, stability axes]
+//   23  Izz  [mass length^2, stability axes]
+//   24  Ixz  [mass length^2, stability axes]
 //   25  S  [length^2]
 //   26  b  [length]
 //   27  rho  [mass/length^3]
-//   28  V  [length/s]
-//   29  alpha  [rad]
-//   30  gamma  [rad]
+//   28  V  [length/s, reference flight condition]
+//   29  alpha  [rad, reference flight condition]
+//   30  gamma  [rad, reference flight condition]
 //
 // States (documentation only, no function takes x): beta, p, r, phi.
 //
 // Inputs (documentation only, no function takes u): delta_a, delta_r.
+//
+// INERTIA_AXES = 'stability': the inertias Ixx Iyy Izz Ixz of PARAMETERS are in stability axes
 //
 // Outputs are written row-major. Functions allocate nothing and keep no state; outputs must
 // not overlap the inputs. A *_batch function takes n points: argument a laid out [n][len(a)],

@@ -2,6 +2,10 @@
 // Longitudinal perturbation model (u, alpha, q, theta) about steady wings-level flight,
 // in the frozen stability frame, expanded in the nondimensional stability derivatives.
 //
+// States and inputs are perturbations from the reference condition (V, alpha, gamma in
+// PARAMETERS): u [length/s], alpha [rad], q [rad/s], theta [rad], delta_e [rad]; u is the
+// change of airspeed, not u/V. Inertias in stability axes (INERTIA_AXES).
+//
 // Arguments are contiguous arrays of doubles, in this order (slot, name, unit):
 //
 // p[34]: parameters (see PARAMETERS)
@@ -32,17 +36,19 @@
 //   24  CmT_alpha  [1/rad]
 //   25  m  [mass (slug | kg)]
 //   26  g  [length/s^2]
-//   27  Iyy  [mass length^2]
+//   27  Iyy  [mass length^2, stability axes]
 //   28  S  [length^2]
 //   29  cbar  [length]
 //   30  rho  [mass/length^3]
-//   31  V  [length/s]
-//   32  alpha  [rad]
-//   33  gamma  [rad]
+//   31  V  [length/s, reference flight condition]
+//   32  alpha  [rad, reference flight condition]
+//   33  gamma  [rad, reference flight condition]
 //
 // States (documentation only, no function takes x): u, alpha, q, theta.
 //
 // Inputs (documentation only, no function takes u): delta_e.
+//
+// INERTIA_AXES = 'stability': the inertias Ixx Iyy Izz Ixz of PARAMETERS are in stability axes
 //
 // Outputs are written row-major. Functions allocate nothing and keep no state; outputs must
 // not overlap the inputs. A *_batch function takes n points: argument a laid out [n][len(a)],

@@ -2,6 +2,13 @@
 // Nonlinear rigid-aircraft model (12 states, 3-2-1 Euler angles) with the
 // stability-derivative aerodynamics and thrust coefficients of derive.aero.
 //
+// Body axes: U V W and P Q R along FAC, Euler angles Phi Theta Psi from FE (z down) to
+// FAC, position xE yE zE in FE. The input thrust is a force along the body x axis (iAC),
+// added to the thrust coefficients CTx, CTz. V, alpha, gamma in PARAMETERS are the
+// reference flight condition about which the derivatives are expanded (gamma is not
+// used by f); the states carry the actual airspeed. Inertias in body axes
+// (INERTIA_AXES); derive.analysis.parameter_vector(aircraft, this module) fills p.
+//
 // Arguments are contiguous arrays of doubles, in this order (slot, name, unit):
 //
 // x[12]: state
@@ -72,17 +79,19 @@
 //   44  CnT_beta  [1/rad]
 //   45  m  [mass (slug | kg)]
 //   46  g  [length/s^2]
-//   47  Ixx  [mass length^2]
-//   48  Iyy  [mass length^2]
-//   49  Izz  [mass length^2]
-//   50  Ixz  [mass length^2]
+//   47  Ixx  [mass length^2, body axes]
+//   48  Iyy  [mass length^2, body axes]
+//   49  Izz  [mass length^2, body axes]
+//   50  Ixz  [mass length^2, body axes]
 //   51  S  [length^2]
 //   52  b  [length]
 //   53  cbar  [length]
 //   54  rho  [mass/length^3]
-//   55  V  [length/s]
-//   56  alpha  [rad]
-//   57  gamma  [rad]
+//   55  V  [length/s, reference flight condition]
+//   56  alpha  [rad, reference flight condition]
+//   57  gamma  [rad, reference flight condition]
+//
+// INERTIA_AXES = 'body': the inertias Ixx Iyy Izz Ixz of PARAMETERS are in body axes
 //
 // Outputs are written row-major. Functions allocate nothing and keep no state; outputs must
 // not overlap the inputs. A *_batch function takes n points: argument a laid out [n][len(a)],
