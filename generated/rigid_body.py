@@ -232,12 +232,12 @@ def _separate(function, out, args):
     """Outputs must not share memory with the inputs (nor with each other)."""
     for k, o in enumerate(out):
         for name, a in args.items():
-            if np.shares_memory(o, a):
+            if np.may_share_memory(o, a) and np.shares_memory(o, a):
                 raise ValueError(
                     f"{function}: out[{k}] shares memory with argument {name!r}; the results "
                     "would overwrite the inputs while they are read: pass a separate array")
         for j in range(k):
-            if np.shares_memory(o, out[j]):
+            if np.may_share_memory(o, out[j]) and np.shares_memory(o, out[j]):
                 raise ValueError(f"{function}: out[{k}] shares memory with out[{j}]; pass "
                                  "separate arrays")
 
