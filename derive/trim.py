@@ -362,7 +362,7 @@ def trim(
             f"trim of {name!r}: max_iter = {max_iter!r}, tol = {tol!r}; expected an integer "
             "max_iter >= 0 and a finite tol > 0 (defaults 50 and 1e-12)"
         )
-    p = parameter_vector(ac.parameters("body"), rb.PARAMETERS)
+    p = parameter_vector(ac, rb)  # body-axis inertias, as rb.INERTIA_AXES says
     m, g, Iyy, cbar = (p[_I[k]] for k in ("m", "g", "Iyy", "cbar"))
     scale = np.array([1.0 / g, 1.0 / g, Iyy / (m * g * cbar)])
 

@@ -30,6 +30,7 @@ import pytest
 
 from derive.analysis import parameter_vector
 from derive.data import builtin_aircraft, load_aircraft
+from tests.test_generated import complex_step
 from tests.test_linearize import perturbation_map, random_trimmed_condition
 
 REPO = Path(__file__).resolve().parents[1]
@@ -459,16 +460,6 @@ def test_compiled_c_rejects_out_arrays_of_the_wrong_batch_size_as_numpy_does(mod
 
 
 # ------------------------------------------------------------------ linear models from the nonlinear one
-
-
-def complex_step(fun, x0, h=1e-30):
-    """Columns d fun / d x_j from fun(x0 + i h e_j): exact to rounding, no cancellation."""
-    cols = []
-    for j in range(len(x0)):
-        x = x0.astype(complex)
-        x[j] += 1j * h
-        cols.append(np.imag(fun(x)) / h)
-    return np.array(cols).T
 
 
 @pytest.mark.parametrize("seed", [101, 102, 103])
