@@ -507,6 +507,30 @@ def test_compiled_model_is_cached_by_source_hash(rendered, tmp_path, monkeypatch
     assert first.EXTENSION.parent == tmp_path
 
 
+@needs_cc
+def test_a_new_compiler_version_rebuilds_the_cached_model(rendered, tmp_path, monkeypatch):
+    """The cache key holds the compiler's `--version`: an upgraded compiler behind the same
+    command does not reuse extensions built by the old one."""
+    real = shutil.which(os.environ.get("CC") or "cc")
+    monkeypatch.setenv("DERIVE_CACHE_DIR", str(tmp_path / "cache"))
+    built = []
+    for version in ("1.0", "2.0"):
+        fake = tmp_path / f"cc-{version}"
+        fake.write_text(f'#!/bin/sh\nif [ "$1" = --version ]; then echo "fakecc {version}"; '
+                        f'exit 0; fi\nexec {real} "$@"\n')
+        fake.chmod(0o755)
+        wrapper = tmp_path / "cc"  # the same command for both versions
+        wrapper.write_text(f'#!/bin/sh\nexec {fake} "$@"\n')
+        wrapper.chmod(0o755)
+        monkeypatch.setenv("CC", str(wrapper))
+        from derive.codegen import binding
+
+        binding._compiler_identity.cache_clear()
+        built.append(load_compiled("mass_spring_damper", rendered["mass_spring_damper"]))
+    assert all(m.BACKEND == "c" for m in built)
+    assert built[0].EXTENSION != built[1].EXTENSION
+
+
 # --------------------------------------------------------------------------- Jacobians
 
 

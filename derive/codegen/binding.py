@@ -13,6 +13,7 @@ output.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.machinery
 import importlib.util
@@ -136,6 +137,19 @@ def compiler_command() -> list[str]:
     return shlex.split(os.environ.get("CC") or "cc")
 
 
+@functools.cache
+def _compiler_identity(cc: tuple) -> str:
+    """First line of ``cc --version`` (part of the cache key: a new compiler rebuilds), or
+    "" when it cannot be asked (the build then reports the compiler)."""
+    try:
+        proc = subprocess.run([*cc, "--version"], capture_output=True, text=True, timeout=60,
+                              check=False)
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    lines = (proc.stdout or proc.stderr).splitlines()
+    return lines[0].strip() if lines else ""
+
+
 def _build(name: str, sources: dict, flags) -> Path:
     """Compile (or reuse) the extension; return its path."""
     module_base = f"_derive_{name}"
@@ -144,8 +158,8 @@ def _build(name: str, sources: dict, flags) -> Path:
     np_include = np.get_include()
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
     key = hashlib.sha256()
-    for part in [*sorted(sources.items()), cc, list(flags), include, np_include, np.__version__,
-                 suffix, sys.version]:
+    for part in [*sorted(sources.items()), cc, _compiler_identity(tuple(cc)), list(flags),
+                 include, np_include, np.__version__, suffix, sys.version]:
         key.update(repr(part).encode())
     digest = key.hexdigest()[:20]
     module_name = f"{module_base}_{digest}"
