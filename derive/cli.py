@@ -12,6 +12,8 @@ Commands
     optionally PNG plots.
 ``derive aircraft``
     The built-in aircraft: name, file, units, source.
+``derive trim [FILE] [--speed V] [--gamma DEG] [--json]``
+    Steady wings-level flight of the nonlinear model (:func:`derive.trim.trim`).
 ``derive generate``
     Added by :mod:`derive.codegen` when it provides ``add_generate_parser`` (see
     :func:`_add_codegen_commands`).
@@ -191,6 +193,84 @@ def _add_aircraft(sub) -> None:
     p.set_defaults(func=_run_aircraft)
 
 
+# ----------------------------------------------------------------------------- trim
+def _run_trim(args) -> int:
+    import json
+    import math
+
+    from derive.data import AircraftFileError, default_aircraft, load_aircraft
+
+    try:
+        aircraft = default_aircraft() if args.file is None else load_aircraft(args.file)
+    except (AircraftFileError, OSError, UnicodeDecodeError) as exc:
+        return _error("trim", str(exc))
+    from derive.trim import FlightConditionError, TrimError, trim
+
+    gamma = None if args.gamma is None else math.radians(args.gamma)
+    try:
+        tr = trim(aircraft, V=args.speed, gamma=gamma,
+                  allow_negative_thrust=args.allow_negative_thrust)
+    except (FlightConditionError, TrimError) as exc:
+        return _error("trim", str(exc))
+    import generated.rigid_body as rb
+
+    force = "lbf" if aircraft.units == "US" else "N"
+    doc = {
+        "aircraft": aircraft.name, "units": aircraft.units, "V": tr.V,
+        "gamma_deg": math.degrees(tr.gamma), "alpha_deg": math.degrees(tr.alpha),
+        "alpha_minus_reference_deg": math.degrees(tr.alpha - tr.reference_alpha),
+        "delta_e_deg": math.degrees(tr.delta_e), "thrust_input": tr.thrust,
+        "total_thrust_to_weight": tr.thrust_to_weight, "theta_deg": math.degrees(tr.theta),
+        "residual": tr.residual, "iterations": tr.iterations,
+        "x": dict(zip(rb.STATES, map(float, tr.x), strict=True)),
+        "u": dict(zip(rb.INPUTS, map(float, tr.u), strict=True)),
+    }  # fmt: skip
+    if args.json:
+        print(json.dumps(doc, indent=2, allow_nan=False))
+        return 0
+    length = "ft" if aircraft.units == "US" else "m"
+    print(f"Trim of {aircraft.name}: steady wings-level flight of generated.rigid_body")
+    print(f"  V                  {tr.V:12.6g} {length}/s")
+    print(f"  gamma              {doc['gamma_deg']:12.6g} deg")
+    print(f"  alpha              {doc['alpha_deg']:12.6g} deg  "
+          f"({doc['alpha_minus_reference_deg']:+.3g} deg from the file's alpha)")
+    print(f"  theta              {doc['theta_deg']:12.6g} deg")
+    print(f"  delta_e            {doc['delta_e_deg']:12.6g} deg  (from the reference trim)")
+    print(f"  thrust input       {tr.thrust:12.6g} {force}  (along the body x axis)")
+    print(f"  total thrust / W   {tr.thrust_to_weight:12.6g}")
+    print(f"  residual max|f|    {tr.residual:12.3g}  after {tr.iterations} Newton iterations")
+    print("  x = " + "  ".join(f"{k} {v:.6g}" for k, v in doc["x"].items()))
+    print("  u = " + "  ".join(f"{k} {v:.6g}" for k, v in doc["u"].items()))
+    return 0
+
+
+def _add_trim(sub) -> None:
+    p = sub.add_parser(
+        "trim",
+        help="trim the nonlinear model: alpha, elevator and thrust for steady flight",
+        formatter_class=_Formatter,
+        description=(
+            "Steady, wings-level, straight flight of the generated nonlinear model\n"
+            "(generated.rigid_body) at the aircraft's airspeed and flight-path angle, or the\n"
+            "ones given: angle of attack, elevator and thrust input (derive.trim.trim,\n"
+            "docs/trim.md), with the state x and input u to start a simulation from.\n\n"
+            "FILE is an aircraft TOML file or a built-in name; default: the default aircraft."
+        ),
+        epilog=("Examples:\n  derive trim\n  derive trim navion_sea_level --gamma 3\n"
+                "  derive trim nt33a_power_approach --speed 250 --json"),  # fmt: skip
+    )
+    p.add_argument("file", nargs="?", default=None, metavar="FILE",
+                   help="aircraft TOML file or built-in aircraft name")
+    p.add_argument("--speed", type=float, default=None, metavar="V",
+                   help="airspeed in the file's length unit per second (default: the file's V)")
+    p.add_argument("--gamma", type=float, default=None, metavar="DEG",
+                   help="flight-path angle in degrees, climbing positive (default: the file's)")
+    p.add_argument("--allow-negative-thrust", action="store_true",
+                   help="return a trim that needs negative total thrust instead of failing")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    p.set_defaults(func=_run_trim)
+
+
 # ----------------------------------------------------------------------------- codegen hook
 def _model_specs():
     """The models ``derive generate`` renders, imported late: the builders of
@@ -250,6 +330,7 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     _add_analyze(sub)
     _add_aircraft(sub)
+    _add_trim(sub)
     command = None if argv is None else _first_command(argv)
     if argv is None or command == "generate" or (command is None and "--version" not in argv):
         _add_codegen_commands(sub)

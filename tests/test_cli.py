@@ -3,6 +3,7 @@
 console script."""
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -62,7 +63,7 @@ def test_help_lists_description_and_commands(capsys):
     assert "analyze" in out and "aircraft" in out and "Example" in out
 
 
-@pytest.mark.parametrize("command", ["analyze", "aircraft"])
+@pytest.mark.parametrize("command", ["analyze", "aircraft", "trim"])
 def test_every_command_has_help_with_an_example(command, capsys):
     with pytest.raises(SystemExit) as exc:
         main([command, "--help"])
@@ -225,3 +226,40 @@ def test_console_script_bad_file_exits_2_without_traceback(tmp_path):
 def test_console_script_lists_aircraft():
     res = _run("aircraft")
     assert res.returncode == 0 and "boeing747_cruise" in res.stdout
+
+
+# ------------------------------------------------------------------ trim
+
+
+def test_trim_of_the_default_aircraft_is_its_reference_condition(capsys):
+    """The 747 file balances drag with CTx = CD: trimmed at alpha0 with no elevator and no
+    thrust input; the x and u printed are the ones to start a simulation from."""
+    assert main(["trim"]) == 0
+    out = capsys.readouterr().out
+    assert "Boeing 747" in out and "+0 deg from the file's alpha" in out
+    assert "thrust input                  0 N" in out
+    assert "U 235.14  V 0  W 18.9189" in out
+
+
+def test_trim_json_of_a_climb_needs_more_thrust_than_level_flight(capsys):
+    import json
+
+    assert main(["trim", "navion_sea_level", "--json"]) == 0
+    level = json.loads(capsys.readouterr().out)
+    assert main(["trim", "navion_sea_level", "--gamma", "3", "--json"]) == 0
+    climb = json.loads(capsys.readouterr().out)
+    weight = 2750.0  # lbf, the Navion file (Teper)
+    extra = climb["thrust_input"] - level["thrust_input"]
+    assert abs(extra / (weight * math.sin(math.radians(3))) - 1) < 0.02
+    assert abs(climb["gamma_deg"] - 3) < 1e-12
+    assert abs(climb["theta_deg"] - climb["alpha_deg"] - 3) < 1e-9
+    assert set(climb["x"]) == {"U", "V", "W", "P", "Q", "R", "Phi", "Theta", "Psi", "xE",
+                               "yE", "zE"}
+    assert climb["residual"] < 1e-9 and climb["u"]["thrust"] == climb["thrust_input"]
+
+
+def test_trim_bad_speed_is_a_clear_error(capsys):
+    assert main(["trim", "navion_sea_level", "--speed", "-3"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("derive trim: error:") and "V = -3.0" in err
+    assert "Traceback" not in err
