@@ -49,6 +49,16 @@ def _error(command: str, message: str) -> int:
     return 2
 
 
+def _aircraft(file):
+    """The aircraft of a FILE argument (default aircraft for None), or the error message."""
+    from derive.data import AircraftFileError, default_aircraft, load_aircraft
+
+    try:
+        return default_aircraft() if file is None else load_aircraft(file)
+    except (AircraftFileError, OSError, UnicodeDecodeError) as exc:
+        return str(exc)
+
+
 # ----------------------------------------------------------------------------- analyze
 def _plot(analysis, folder) -> list:
     """Write the PNG figures of ``derive analyze --plot DIR``; return the paths."""
@@ -98,12 +108,9 @@ def _plot(analysis, folder) -> list:
 def _run_analyze(args) -> int:
     import json
 
-    from derive.data import AircraftFileError, default_aircraft, load_aircraft
-
-    try:
-        aircraft = default_aircraft() if args.file is None else load_aircraft(args.file)
-    except (AircraftFileError, OSError, UnicodeDecodeError) as exc:
-        return _error("analyze", str(exc))
+    aircraft = _aircraft(args.file)
+    if isinstance(aircraft, str):
+        return _error("analyze", aircraft)
     from derive.analysis import analyze
     from derive.modes import ModeIdentificationError
 
@@ -198,12 +205,9 @@ def _run_trim(args) -> int:
     import json
     import math
 
-    from derive.data import AircraftFileError, default_aircraft, load_aircraft
-
-    try:
-        aircraft = default_aircraft() if args.file is None else load_aircraft(args.file)
-    except (AircraftFileError, OSError, UnicodeDecodeError) as exc:
-        return _error("trim", str(exc))
+    aircraft = _aircraft(args.file)
+    if isinstance(aircraft, str):
+        return _error("trim", aircraft)
     from derive.trim import FlightConditionError, TrimError, trim
 
     gamma = None if args.gamma is None else math.radians(args.gamma)
