@@ -70,7 +70,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from derive.data import Aircraft
+from derive.data import Aircraft, Inertia
 from derive.modes import (
     LATERAL_STATES,
     LONGITUDINAL_STATES,
@@ -127,10 +127,6 @@ class UnknownParameterError(KeyError):
 # --------------------------------------------------------------------------------------------
 # parameters
 # --------------------------------------------------------------------------------------------
-_INERTIA_NAMES = ("Ixx", "Iyy", "Izz", "Ixz")
-_AXES = ("stability", "body")
-
-
 def parameter_vector(aircraft: Aircraft | Mapping[str, float], model, *,
                      axes: str | None = None) -> np.ndarray:
     """The 1-D float array of parameter values in a model's ``PARAMETERS`` order.
@@ -189,10 +185,6 @@ def parameter_vector(aircraft: Aircraft | Mapping[str, float], model, *,
         what = getattr(model, "__name__", type(model).__name__)
     else:
         names, declared, what = tuple(model), None, "the names"
-    for label, value in (("axes", axes), (f"{what}.INERTIA_AXES", declared)):
-        if value is not None and value not in _AXES:
-            raise ValueError(f"{label} = {value!r}: unknown frame; expected 'stability' or "
-                             "'body'")
     if axes is not None and declared is not None and axes != declared:
         raise ValueError(
             f"axes = {axes!r} contradicts {what}.INERTIA_AXES = {declared!r}: the module's "
@@ -200,7 +192,7 @@ def parameter_vector(aircraft: Aircraft | Mapping[str, float], model, *,
     if isinstance(aircraft, Aircraft):
         chosen = axes or declared
         if chosen is None:
-            inertias = [n for n in names if n in _INERTIA_NAMES]
+            inertias = [n for n in names if n in Inertia._fields]
             if inertias:
                 raise ValueError(
                     f"parameter_vector: {what} include the inertias {' '.join(inertias)} but "
@@ -208,7 +200,7 @@ def parameter_vector(aircraft: Aircraft | Mapping[str, float], model, *,
                     "INERTIA_AXES), or axes='stability' (linear models) or axes='body' "
                     "(generated.rigid_body)")
             chosen = "stability"
-        values = aircraft.parameters(chosen)
+        values = aircraft.parameters(chosen)  # which rejects an unknown frame
     else:
         if axes is not None:
             raise ValueError(

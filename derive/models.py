@@ -32,6 +32,7 @@ from derive.aero import (
     ThrustCoefficients,
     symbol,
 )
+from derive.data import Inertia
 
 __all__ = [
     "LATERAL_PARAMETERS",
@@ -132,7 +133,6 @@ def transfer_function_polynomials(A: sp.Matrix, B: sp.Matrix) -> tuple[list, lis
     return back, nums
 
 
-_INERTIAS = ("Ixx", "Iyy", "Izz", "Ixz")
 _REFERENCE = ("V", "alpha", "gamma")
 
 
@@ -148,7 +148,7 @@ def _argument(name, names, symbols=None, doc="", axes=None):
     units = []
     for n in names:
         unit = parameter_units(n) if name == "p" else _STATE_UNITS.get(n, "")
-        if name == "p" and axes and n in _INERTIAS:
+        if name == "p" and axes and n in Inertia._fields:
             unit += f", {axes} axes"
         elif name == "p" and n in _REFERENCE:
             unit += ", reference flight condition"
@@ -162,7 +162,8 @@ def _linear_spec(model, params, inputs, doc):
     jdx = [model.inputs.index(u) for u in inputs]
     A = model.A_solved
     B = model.B_solved.extract(list(range(A.shape[0])), jdx)
-    p = _argument("p", params, doc="parameters (see PARAMETERS)", axes="stability")
+    axes = "stability"  # the linear models are in the frozen stability frame
+    p = _argument("p", params, doc="parameters (see PARAMETERS)", axes=axes)
     used = set().union(A.free_symbols, B.free_symbols)
     extra = used - set(p.symbols)
     if extra:
@@ -185,9 +186,9 @@ def _linear_spec(model, params, inputs, doc):
         "States and inputs are perturbations from the reference condition (V, alpha, gamma "
         f"in PARAMETERS): {units}"
         + ("; u is the change of airspeed, not u/V" if "u" in model.states else "")
-        + ". Inertias in stability axes (INERTIA_AXES).", 88)
+        + f". Inertias in {axes} axes (INERTIA_AXES).", 88)
     return ModelSpec(model.name, doc, (p,), (fn,), tuple(tfs), model.states, tuple(inputs),
-                     constants=(_inertia_axes("stability"),))
+                     constants=(_inertia_axes(axes),))
 
 
 def linear_specs() -> list:

@@ -430,9 +430,7 @@ def trim(
             "allow_negative_thrust=True to accept it (a drag device)",
             aircraft=name, quantity="thrust", value=total,
         )
-    u = u.copy()
-    f = rb.state_derivative(x, u, p)
-    for a in (x, u, p, f):
+    for a in (x, u, p, f):  # f, x, u of the last iteration: the solution
         a.setflags(write=False)
     return Trim(
         aircraft=name, V=V, gamma=gamma, alpha=alpha, delta_e=delta_e, thrust=thrust,
