@@ -1,7 +1,13 @@
-"""Shared fixtures: seeded random generators (every random test is reproducible)."""
+"""Shared fixtures (seeded random generators: every random test is reproducible) and the C compiler of the C tests."""
+
+import shutil
 
 import numpy as np
 import pytest
+
+#: The C compiler the C tests build with, and the mark that skips them without one.
+CC = shutil.which("gcc") or shutil.which("cc")
+needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler on this machine")
 
 
 @pytest.fixture

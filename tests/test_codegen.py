@@ -45,9 +45,7 @@ from derive.codegen.examples import (
     rigid_body_equations,
     toy_model_specs,
 )
-
-CC = shutil.which("gcc") or shutil.which("cc")
-needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler on this machine")
+from tests.conftest import CC, needs_cc
 
 
 @pytest.fixture(scope="module")

@@ -30,14 +30,13 @@ import pytest
 
 from derive.analysis import parameter_vector
 from derive.data import builtin_aircraft, load_aircraft
+from tests.conftest import CC, needs_cc
 from tests.test_generated import complex_step
 from tests.test_linearize import perturbation_map, random_trimmed_condition
 
 REPO = Path(__file__).resolve().parents[1]
 C_DIR = REPO / "generated" / "c"
 MODELS = ("longitudinal", "lateral", "rigid_body", "dimensional_derivatives")
-CC = shutil.which("gcc") or shutil.which("cc")
-needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler on this machine")
 
 #: Warnings the checked-in C is kept free of (every one of them passes today).
 STRICT = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wshadow",
